@@ -515,6 +515,7 @@ def _outputs(x: Array, p: Array, y: Array, steer: float) -> None:
     y[Y.clutch_normal_force_c2] = fn2
     y[Y.clutch_locked_c1] = 1.0 if stuck1 else 0.0
     y[Y.clutch_locked_c2] = 1.0 if stuck2 else 0.0
+    # slip power P_slip = |T_c·Δω_c| (eq. 48)
     p1 = abs(y[Y.clutch_torque_c1] * dw1)
     p2 = abs(y[Y.clutch_torque_c2] * dw2)
     y[Y.clutch_slip_power] = p1 + p2
