@@ -157,8 +157,6 @@ def test_the_tables_name_real_places() -> None:
     for module, where in confined().items():
         assert re.fullmatch(r"[a-z_0-9]+", module), module
         for place in where:
-            package = place.split("/")[1]
-            if (SRC / package).exists():
-                assert (ROOT / place).exists(), f"ARCHITECTURE.md confines {module} to {place}, which does not exist"
+            assert (ROOT / place).exists(), f"ARCHITECTURE.md confines {module} to {place}, which does not exist"
     for name in layers():
         assert name.startswith("eaxle_"), name

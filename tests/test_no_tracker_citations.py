@@ -53,9 +53,7 @@ def text_files() -> Iterator[Path]:
 def citations(text: str) -> list[tuple[int, str]]:
     """(line number, line) of every line that cites outside the repository."""
     return [
-        (n, line.strip())
-        for n, line in enumerate(text.splitlines(), start=1)
-        if any(p.search(line) for p in PATTERNS)
+        (n, line.strip()) for n, line in enumerate(text.splitlines(), start=1) if any(p.search(line) for p in PATTERNS)
     ]
 
 
