@@ -1,7 +1,7 @@
 """Real-time factor of the whole embedded graph on Scenario II (80 km/h, 5°, Mode 2A), with and without recording.
 
 The graph of ``eaxle run``: plant ``sim``, ``supervisor``, ``allocator`` and the CAN ``bridge``
-(mirroring its frames on /eaxle/can/tx). Prints ``figure <name> <value> <unit>`` lines (DESIGN §7)
+(mirroring its frames on /eaxle/can/tx). Prints ``figure <name> <value> <unit>`` lines
 and where the time of a simulated millisecond goes, node by node.
 """
 

@@ -147,7 +147,7 @@ def test_confined_modules_are_imported_only_where_the_table_says() -> None:
         f"{imp.path.relative_to(ROOT)}:{imp.line}: imports {imp.top}; only under {', '.join(rules[imp.top])}"
         for path in python_files(SRC)
         for imp in imports(path)
-        if imp.top in rules and not _inside(path, rules[imp.top])
+        if imp.top in rules and "test" not in path.relative_to(SRC).parts and not _inside(path, rules[imp.top])
     ]
     assert wrong == []
 

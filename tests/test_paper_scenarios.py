@@ -1,4 +1,4 @@
-"""The paper's scenarios end to end through the embedded closed loop (issue 6 §2, DESIGN §6).
+"""The paper's scenarios end to end through the embedded closed loop.
 
 Plant, supervisor, allocator and CAN bridge run as in ``eaxle run``; the metrics are read back
 from the recorded bags by ``eaxle_analysis``, as ``eaxle analyze`` computes them.
@@ -59,7 +59,7 @@ def coupled_modes(m: RunMetrics) -> set[tuple[str, str]]:
 
 
 def test_auto_chooses_2b_with_c1_in_scenario_1(runs: Runs) -> None:
-    """The left wheel grips: the supervisor locks C1, which aggregates torque onto it (DESIGN §3)."""
+    """The left wheel grips: the supervisor locks C1, which aggregates torque onto it (eq. 19)."""
     m = runs.metrics("scenario1_split_mu", "auto")
     assert coupled_modes(m) == {("2B", "C1")}
 

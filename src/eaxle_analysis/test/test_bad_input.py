@@ -1,4 +1,4 @@
-"""Bad input (issue 8 §5): a clear error naming the file and what is missing, partial results, not ok."""
+"""Bad input: a clear error naming the file and what is missing, partial results, not ok."""
 
 from __future__ import annotations
 

@@ -17,7 +17,7 @@ from eaxle_analysis.runinfo import ScenarioInfo
 from .conftest import S1_MODE1, S1_MODE2B, S2_MODE1, S2_MODE2A, Runs
 from .synthetic import I_W, LAMBDA, T_0
 
-#: every number of the abstract and §5, and the structural ones (issue 8 §3)
+#: every number of the abstract and §5, and the structural ones
 PAPER_TEXTS = ("241.72", "695.57", "1.004", "2.890", "0.43", "0.19", "2.93", "0.08", "6.75", "0.20", "1.41",
                "1.83", "3.86", "1.59", "2.70", "1.70", "11.46")  # fmt: skip
 
@@ -108,7 +108,7 @@ def test_summary_table(analysis: Analysis) -> None:
 @pytest.mark.parametrize(
     ("speed_kmh", "steer_deg", "ratio", "case"),
     [(80.0, 5.0, 1.0, "II-80"), (70.0, 7.5, 1.0, "II-70"), (60.0, 10.0, 1.0, "II-60"),
-     (80.0, 5.0, 15.0, "II-80"),  # the amplitude read as a steering-wheel angle (DESIGN §6)
+     (80.0, 5.0, 15.0, "II-80"),  # the amplitude read as a steering-wheel angle (steer_ratio > 1)
      (80.0, 5.0 * 15.0, 15.0, "II-80"),  # or the road-wheel angle after the ratio
      (100.0, 5.0, 1.0, None), (80.0, 3.0, 1.0, None)],
 )  # fmt: skip

@@ -1,4 +1,4 @@
-"""``eaxle can replay|export``: a recorded run's CAN frames to a bus or a log file (issue 7 §5)."""
+"""``eaxle can replay|export``: a recorded run's CAN frames to a bus or a log file."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Mode, clutch, clutch-state and fault codes (paper Table 2; DESIGN §3).
+"""Mode, clutch, clutch-state and fault codes (paper Table 2).
 
 The values are those of the constants in ``eaxle_msgs/msg/ModeState.msg``, the single definition
 of the codes on the wire; a test holds the two equal.

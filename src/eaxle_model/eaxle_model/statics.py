@@ -85,7 +85,7 @@ def rear_yaw_moment(delta_tw: Num, track: float, wheel_radius: float) -> Num:
     return -(track / (2.0 * wheel_radius)) * delta_tw
 
 
-# ---- which way a slipping clutch moves torque (eqs. 15–19, 46–47; DESIGN §3) ----------------------
+# ---- which way a slipping clutch moves torque (eqs. 15–19, 46–47) ----------------------
 # A slipping friction clutch carries torque of one sign only: it brakes the member that turns faster
 # (by magnitude) and drives the slower one, so its loss T_c·(|ω_d| − |ω_o|) is never negative
 # (clutch_slip_loss). In this module's convention a positive T_c1 moves torque from the left wheel to
@@ -107,7 +107,7 @@ def transfer_sign(r: Ratios, slip_speed: float) -> float:
 
 
 def helping_clutch(delta_tw: float) -> Clutch:
-    """The clutch whose positive T_c moves ΔT_w toward ``delta_tw`` (eq. 19; DESIGN §3).
+    """The clutch whose positive T_c moves ΔT_w toward ``delta_tw`` (eq. 19).
 
     C1 lowers ΔT_w = T_wL − T_wR (a left turn, positive yaw moment, eq. 55); C2 raises it.
     """

@@ -65,7 +65,7 @@ def test_virtual_power_balance(r: Ratios, tml: float, tmr: float, tc: float, wml
 
 @given(designs(), torque, st.floats(1.0, 300.0))
 def test_slipping_c1_moves_torque_left_to_right(r: Ratios, tm: float, tc: float) -> None:
-    """DESIGN §3: C1 slip lowers T_wL by λ/κ_g·T_c, raises T_wR by T_c/κ_g, and costs T_Σ."""
+    """C1 slip lowers T_wL by λ/κ_g·T_c, raises T_wR by T_c/κ_g, and costs T_Σ."""
     wl0, wr0 = wheel_torques(r, tm, tm)
     wl, wr = wheel_torques(r, tm, tm, tc, 0.0)
     assert wl < wl0 and wr > wr0
@@ -104,7 +104,7 @@ def test_a_slipping_clutch_dissipates_whatever_the_speeds(r: Ratios, wml: float,
 
 
 def test_the_helping_clutch_moves_delta_tw_toward_the_request() -> None:
-    """DESIGN §3: C1 helps ΔT_w < 0 (a left turn), C2 helps ΔT_w > 0."""
+    """C1 helps ΔT_w < 0 (a left turn), C2 helps ΔT_w > 0."""
     r = Ratios(k_d=-30 / 111, k_o=-(30 * 18) / (39 * 87), k_g=-34 / 62)
     _, d0 = sum_difference(*wheel_torques(r, 10.0, 10.0))
     _, d1 = sum_difference(*wheel_torques(r, 10.0, 10.0, 50.0, 0.0))

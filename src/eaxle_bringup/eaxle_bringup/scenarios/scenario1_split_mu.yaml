@@ -1,4 +1,4 @@
-# Scenario I (paper §5.1, DESIGN §6): low-speed severe split-μ escape from rest, full torque request.
+# Scenario I (paper §5.1): low-speed severe split-μ escape from rest, full torque request.
 # Run it in Mode 1 and in Mode 2B with C1 locked (C1 couples d_L with o_R: it aggregates torque onto
 # the left, high-μ wheel, A_uni = 1 + λ = 2.70). Paper: peak high-μ wheel torque 241.72 -> 695.57 N·m
 # (1.004 -> 2.890 T_0), escape time 0.43 -> 0.19 s.

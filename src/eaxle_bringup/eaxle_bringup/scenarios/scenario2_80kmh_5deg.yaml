@@ -1,4 +1,4 @@
-# Scenario II (paper §5.2, Table 4, DESIGN §6): high-adhesion step steer at 80 km/h, δ_f 0 -> 5.0°.
+# Scenario II (paper §5.2, Table 4): high-adhesion step steer at 80 km/h, δ_f 0 -> 5.0°.
 # Run it in Mode 1 and in Mode 2A; the TV controller (eaxle_tv) generates ΔT_w from the yaw-rate
 # error. Paper: mean yaw-rate error 2.93 -> 0.08 deg/s (Mode 1 -> 2A), ΔT_w gain 1.41.
 #
@@ -6,7 +6,7 @@
 # - Window: the paper evaluates τ ∈ [14, 18] s with τ = t − 10 s, i.e. t ∈ [24, 28] s; the step is at
 #   t_0 = 20 s, 4 s before the window, after 20 s of straight running in which the PI settles.
 # - δ_f is read as the front road-wheel angle (steer_ratio 1). It asks a neutral-steer bicycle model
-#   for far more than μ = 1.6 allows (DESIGN §6); the car saturates near 1.3-1.4 g here (1.5-1.7 g on
+#   for far more than μ = 1.6 allows; the car saturates near 1.3-1.4 g here (1.5-1.7 g on
 #   the flat), so the TV's reference must be saturated at the adhesion limit (≈ μ·g/v_x with aero).
 #   Set steer_ratio > 1 to read the amplitude as a steering-wheel angle instead.
 # - Operating point α = T_Σ/T_Σ,max > 0.75 after the step (eq. 56): holding 80 km/h, drag, rolling and

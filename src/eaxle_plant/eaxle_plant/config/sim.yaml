@@ -4,13 +4,13 @@
 # gentle straight drive, scenarios/straight_gentle.yaml).
 sim:
   ros__parameters:
-    rate_hz: 1000.0            # Hz, plant step and publish rate (issue 4 §5: 1 kHz)
+    rate_hz: 1000.0            # Hz, plant step and publish rate (the 1 kHz control loop)
     substeps: 1                # 1, integration substeps per plant step; the driveline step is exact,
                                #   halving the step moves Scenario I results < 1 % (test_convergence.py)
     command_timeout: 0.05      # s, no AxleCommand for 50 ms (50 missed cycles) -> zero torque, clutches open
 
     driveline:
-      motor_inertia: 2.74e-4   # kg·m², AMK DD5-14-10-POW rotor (AMK datasheet, DESIGN §5)
+      motor_inertia: 2.74e-4   # kg·m², AMK DD5-14-10-POW rotor (AMK datasheet; eaxle_plant README)
       gear_inertia: 1.6e-4     # kg·m², one side's sun, 3 compound planets, rings R_d/R_o and pinion reflected
                                #   to the motor (estimate: steel gears of module 1 mm at the Table 3 tooth
                                #   numbers; rings ≈ 1.2e-3 and 0.7e-3 kg·m² times k_d², k_o²)
@@ -20,11 +20,11 @@ sim:
       lock_stiffness: 2.0e+5   # N·m/rad, k_c of eq. 49: 1.5 mrad wind-up at the 300 N·m capacity
       lock_damping: 60.0       # N·m·s/rad, c_c of eq. 49: critical damping of the ≈1.1 kHz coupling mode
       inverter_time_constant: 0.005  # s, first-order lag of the realized torque: AMK setpoints arrive every 5 ms
-                               #   on CAN (DESIGN §5) and the current loop adds ≈ 1 ms
+                               #   on CAN and the current loop adds ≈ 1 ms
       regen_fraction: 0.0      # 1, traction quadrant only (paper §5: T_m ≥ 0)
       clutch_open_force: 40.0  # N, below it a clutch neither sticks nor counts as slipping (≈ 3 N·m drag)
 
-    vehicle:                   # Formula SAE electric RWD car, public team/simulator data (DESIGN §5)
+    vehicle:                   # Formula SAE electric RWD car, public team/simulator data (eaxle_plant README)
       mass: 275.0              # kg, with driver (TUM/AMZ FSAE models: 270-280 kg)
       yaw_inertia: 120.0       # kg·m², I_z (FSAE: 100-150)
       wheelbase: 1.55          # m (FSAE: 1.53-1.60)
