@@ -11,7 +11,7 @@ from eaxle_model.kinematics import dof_by_mode
 
 
 def summary(p: AxleParams) -> dict[str, Any]:
-    """One JSON-ready object with the keys `eaxle design --json` documents and the breakpoints of eqs. 23, 30, 32, 34."""
+    """One JSON-ready object: the design table of `eaxle design --json`, breakpoints of eqs. 23, 30, 32, 34."""
     r = p.ratios
     t_0 = p.t0
     knee = mode2a_knee(t_0, r)
