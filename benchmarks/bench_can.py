@@ -1,11 +1,12 @@
 """CAN benchmark: the bridge node per simulated millisecond, one codec cycle, sustained frame rates.
 
 ``can_bridge_us_per_sim_ms`` is what the bridge node adds to the embedded graph per simulated
-millisecond, as in ``eaxle run`` (no bus, every frame mirrored as can_msgs/Frame on /eaxle/can/tx)
-with a 1 kHz AxleCommand and a 100 Hz ModeState: the process CPU time of the graph with the bridge
-minus without it, per simulated ms (the graph's dispatch of the bridge's timers and messages
-included), best of several runs. A 1 ms cycle of the codec builds two motor setpoint frames and the
-clutch setpoint frame from an axle setpoint (saturation, encoding and AUTOSAR E2E Profile 2
+millisecond, as in ``eaxle run`` without recording (no bus, no subscriber on /eaxle/can/tx, so no
+can_msgs/Frame mirror) with a 1 kHz AxleCommand and a 100 Hz ModeState: the process CPU time of the
+graph with the bridge minus without it, per simulated ms (the graph's dispatch of the bridge's
+timers and messages included), best of several runs; ``can_bridge_mirrored_us_per_sim_ms`` the
+same with every frame mirrored, as in a recorded run. A 1 ms cycle of the codec builds two motor
+setpoint frames and the clutch setpoint frame from an axle setpoint (saturation, encoding and AUTOSAR E2E Profile 2
 included); the cantools figure is the same cycle with cantools' strict encoder and its profile 2
 CRC, for comparison. Printed as ``figure <name> <value> <unit>`` lines.
 """
@@ -31,7 +32,7 @@ from eaxle_can.setpoints import CLUTCH_SETPOINTS, MOTOR_SETPOINTS, AxleSetpoint,
 from eaxle_can.transmitter import Transmitter
 from eaxle_runtime.graph import Graph
 from eaxle_runtime.host import Host
-from eaxle_runtime.interface import AXLE_CMD, MODE
+from eaxle_runtime.interface import AXLE_CMD, CAN_TX, MODE
 from eaxle_runtime.messages import ModeState
 from eaxle_runtime.recorder import Recorder
 
@@ -55,12 +56,18 @@ def figure(name: str, value: float, unit: str) -> None:
     print(f"figure {name} {value:.{1 if value < 1000 else 0}f} {unit}")
 
 
-def graph_cpu_us_per_ms(with_bridge: bool, seconds: float = 3.0) -> float:
-    """Process CPU time of the embedded graph per simulated ms: the Ramp, and the bridge if asked."""
+def graph_cpu_us_per_ms(with_bridge: bool, mirrored: bool = False, seconds: float = 3.0) -> float:
+    """Process CPU time of the embedded graph per simulated ms: the Ramp, and the bridge if asked.
+
+    ``mirrored``: /eaxle/can/tx has a sink that takes every frame (what a recorder is), so the
+    bridge builds its can_msgs/Frame mirror; without one it sends to the bus only.
+    """
     with Graph(overrides={"bridge.interface": "none"}) as g:
         g.add(Ramp)
         if with_bridge:
             g.add(BridgeNode)
+            if mirrored:
+                g.topics[CAN_TX.name].add_sink(lambda t_ns, msg: None)
         start = time.process_time_ns()
         result = g.run(until=seconds)
         return (time.process_time_ns() - start) / 1e3 / (result.t_end * 1e3)
@@ -69,6 +76,8 @@ def graph_cpu_us_per_ms(with_bridge: bool, seconds: float = 3.0) -> float:
 def main() -> None:
     bridge = min(graph_cpu_us_per_ms(True) - graph_cpu_us_per_ms(False) for _ in range(5))
     figure("can_bridge_us_per_sim_ms", bridge, "us")
+    mirrored = min(graph_cpu_us_per_ms(True, mirrored=True) - graph_cpu_us_per_ms(False) for _ in range(5))
+    figure("can_bridge_mirrored_us_per_sim_ms", mirrored, "us")
     bus = load_bus()
     db = load_database()
     tx = Transmitter(bus, [BRIDGE_NODE])

@@ -1,7 +1,8 @@
 """The CAN bridge node ``bridge``: AxleCommand → setpoint frames, feedback frames → topics.
 
 Sends the DBC's VCU frames (motor setpoints left/right, clutch setpoints, the supervisor mode) at
-their cycle times on a python-can bus and mirrors each as can_msgs/Frame on ``CAN_TX``; reads the
+their cycle times on a python-can bus and mirrors each as can_msgs/Frame on ``CAN_TX`` (while the
+topic has a subscriber: a recorder, a live view, another node; a frame nobody takes is not built); reads the
 bus every ``poll_period``, mirrors what it hears (its own echoes excepted) on ``CAN_RX``, checks
 and decodes it (:class:`~eaxle_can.receiver.Receiver`) and publishes the measured values as
 eaxle_msgs/AxleState on ``CAN_FEEDBACK`` (fields not carried on the bus are NaN), and its health on
@@ -31,13 +32,14 @@ from eaxle_can.health import HARDWARE_ID, bus_status, ecu_statuses, frame_status
 from eaxle_can.receiver import UNREPRESENTABLE, Receiver, Reject
 from eaxle_can.setpoints import (
     CLUTCH_SETPOINTS,
+    CLUTCH_SIGNALS,
+    MODE_SIGNALS,
     MOTOR_SETPOINTS,
-    SAFE,
-    AxleSetpoint,
+    MOTOR_SIGNALS,
     ModeBroadcast,
-    clutch_signals,
-    mode_signals,
-    motor_signals,
+    clutch_values,
+    mode_values,
+    motor_values,
 )
 from eaxle_can.setpoints import MODE as MODE_FRAME
 from eaxle_can.transmitter import Transmitter
@@ -54,6 +56,8 @@ UINT8 = np.dtype(np.uint8)
 FRAME_FIELDS = ("id", "is_rtr", "is_extended", "is_error", "dlc", "data")
 #: Most frames read from the bus in one poll (a flooding bus cannot starve the node's other timers).
 POLL_LIMIT = 1000
+#: A frame's signal values from the fresh AxleCommand (None: none fresh, the safe setpoints).
+Values = Callable[[AxleCommand | None], tuple[float, ...]]
 
 
 @schema
@@ -80,7 +84,7 @@ class BridgeNode:
         self.tx = Transmitter(spec_, [BRIDGE_NODE])
         self.rx = Receiver(spec_, [BRIDGE_NODE], start_ns=host.now_ns()) if self.port.bus is not None else None
         self.fault_labels = spec_.frame(CLUTCH_STATUS["c1"]).signal("FaultCode").choices
-        self.command: AxleSetpoint | None = None
+        self.command: AxleCommand | None = None  # the latest, a value (its actuator fields are the setpoints)
         self.command_ns = 0
         self.safe = True
         self.mode = ModeBroadcast()
@@ -95,39 +99,53 @@ class BridgeNode:
         AXLE_CMD.subscribe(host, self.on_command)
         MODE.subscribe(host, self.on_mode)
         builders = self.builders()
+        cycles: list[tuple[float, list[tuple[int, Values, Callable[[tuple[float, ...]], bytes]]]]] = []
         for frame in self.tx.frames():
             if frame.name not in builders:
                 raise DbcError(
                     f"{bus_params.dbc or 'eaxle.dbc'}: {BRIDGE_NODE} frame {frame.name} has no builder in the bridge "
                     f"(it builds {', '.join(builders)})"
                 )
-            host.create_timer(frame.cycle_time, self._sender(frame.name, frame.frame_id, builders[frame.name]))
+            names, values = builders[frame.name]
+            entry = (frame.frame_id, values, self.tx.sender(frame.name, names))
+            if cycles and cycles[-1][0] == frame.cycle_time:
+                cycles[-1][1].append(entry)  # one timer for DBC neighbours of one cycle time: the same order
+            else:
+                cycles.append((frame.cycle_time, [entry]))
+        for cycle_time, frames in cycles:
+            host.create_timer(cycle_time, self._sender(frames))
         if self.rx is not None:
             host.create_timer(bus_params.poll_period, self.poll)
         host.create_timer(self.p.diagnostics_period, self.publish_diagnostics)
 
-    def builders(self) -> dict[str, Callable[[AxleSetpoint], dict[str, float]]]:
-        """The signals of every frame the bridge sends, by DBC frame name."""
+    def builders(self) -> dict[str, tuple[tuple[str, ...], Values]]:
+        """Every frame the bridge sends, by DBC frame name: its signal names and their values."""
         limit = self.axle.motor.t_max
+        safe_motor = motor_values(0.0, limit, False)
+        safe_clutch = clutch_values(False, False, 0.0, 0.0)
+
+        def left(c: AxleCommand | None) -> tuple[float, ...]:
+            return safe_motor if c is None else motor_values(c.motor_torque_left, limit, True)
+
+        def right(c: AxleCommand | None) -> tuple[float, ...]:
+            return safe_motor if c is None else motor_values(c.motor_torque_right, limit, True)
+
+        def clutch(c: AxleCommand | None) -> tuple[float, ...]:
+            if c is None:
+                return safe_clutch
+            return clutch_values(c.clutch_lock_c1, c.clutch_lock_c2, c.clutch_normal_force_c1, c.clutch_normal_force_c2)
+
         return {
-            MOTOR_SETPOINTS["left"]: lambda sp: motor_signals(sp.motor_torque_left, limit, sp.motors_enabled),
-            MOTOR_SETPOINTS["right"]: lambda sp: motor_signals(sp.motor_torque_right, limit, sp.motors_enabled),
-            CLUTCH_SETPOINTS: clutch_signals,
-            MODE_FRAME: lambda _: mode_signals(self.mode),
+            MOTOR_SETPOINTS["left"]: (MOTOR_SIGNALS, left),
+            MOTOR_SETPOINTS["right"]: (MOTOR_SIGNALS, right),
+            CLUTCH_SETPOINTS: (CLUTCH_SIGNALS, clutch),
+            MODE_FRAME: (MODE_SIGNALS, lambda _: mode_values(self.mode)),
         }
 
     # ---- inputs -------------------------------------------------------------------------------
     def on_command(self, msg: AxleCommand) -> None:
-        """Take the actuator part of an AxleCommand."""
-        self.command = AxleSetpoint(
-            motor_torque_left=msg.motor_torque_left,
-            motor_torque_right=msg.motor_torque_right,
-            clutch_normal_force_c1=msg.clutch_normal_force_c1,
-            clutch_normal_force_c2=msg.clutch_normal_force_c2,
-            clutch_lock_c1=bool(msg.clutch_lock_c1),
-            clutch_lock_c2=bool(msg.clutch_lock_c2),
-            motors_enabled=True,
-        )
+        """Take an AxleCommand (its actuator part is what the setpoint frames carry)."""
+        self.command = msg
         self.command_ns = self.host.now_ns()
 
     def on_mode(self, msg: ModeState) -> None:
@@ -140,33 +158,35 @@ class BridgeNode:
             forced=bool(msg.forced),
         )
 
-    def setpoint(self, now_ns: int | None = None) -> AxleSetpoint:
-        """The command while fresh at ``now_ns`` (default: now), else the safe setpoints."""
-        now = self.host.now_ns() if now_ns is None else now_ns
-        fresh = self.command is not None and now - self.command_ns <= self._command_timeout_ns
+    def fresh_command(self, now_ns: int) -> AxleCommand | None:
+        """The latest AxleCommand while fresh at ``now_ns``, else None (the safe setpoints)."""
+        command = self.command
+        fresh = command is not None and now_ns - self.command_ns <= self._command_timeout_ns
         if not fresh and not self.safe:
             self.host.logger.warning(f"no AxleCommand for {self.p.command_timeout:g} s: sending safe setpoints")
         self.safe = not fresh
-        return self.command if fresh and self.command is not None else SAFE
+        return command if fresh else None
 
     @functools.cached_property
     def _command_timeout_ns(self) -> float:
         return self.p.command_timeout * 1e9
 
     # ---- bus ----------------------------------------------------------------------------------
-    def _sender(
-        self, name: str, frame_id: int, build: Callable[[AxleSetpoint], dict[str, float]]
-    ) -> Callable[[], None]:
-        payload, port_send, publish, host = self.tx.payload_of(name), self.port.send, self.pub_tx.publish, self.host
-        header, frame = self._header, self._frame
+    def _sender(self, frames: list[tuple[int, Values, Callable[[tuple[float, ...]], bytes]]]) -> Callable[[], None]:
+        """The timer callback sending ``frames`` (id, signal values, payload) in order, mirrored while subscribed."""
+        port_send, publish, host = self.port.send, self.pub_tx.publish, self.host
+        subscribed, header, frame = self.pub_tx.get_subscription_count, self._header, self._frame
 
         def send() -> None:
             now = host.now_ns()
-            data = payload(build(self.setpoint(now)))
-            port_send(frame_id, data)
-            # can_msgs/Frame of the frame sent; read-only data: a message is a value
-            padded = np.frombuffer(data if len(data) == 8 else data.ljust(8, b"\0"), UINT8)
-            publish(frame(header(now), (frame_id, False, False, False, len(data), padded)))
+            command = self.fresh_command(now)
+            mirror = subscribed() > 0  # can_msgs/Frame only for a subscriber or the recorder
+            for frame_id, values, payload in frames:
+                data = payload(values(command))
+                port_send(frame_id, data)
+                if mirror:  # read-only data: a message is a value
+                    padded = np.frombuffer(data if len(data) == 8 else data.ljust(8, b"\0"), UINT8)
+                    publish(frame(header(now), (frame_id, False, False, False, len(data), padded)))
 
         return send
 

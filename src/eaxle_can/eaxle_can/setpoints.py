@@ -45,30 +45,33 @@ class ModeBroadcast(NamedTuple):
     forced: bool = False
 
 
-def motor_signals(torque: float, torque_limit: float, enabled: bool) -> dict[str, float]:
-    """Setpoints of one inverter: power stage and DC bus on, torque within ±``torque_limit`` while enabled."""
+#: The data signals of each VCU frame, in the order its ``*_values`` function gives them.
+MOTOR_SIGNALS = ("InverterOn", "DcOn", "Enable", "ErrorReset", "TorqueCommand", "TorqueLimitPositive",
+                 "TorqueLimitNegative")  # fmt: skip
+CLUTCH_SIGNALS = ("LockC1", "LockC2", "Enable", "ErrorReset", "NormalForceC1", "NormalForceC2")
+MODE_SIGNALS = ("Forced", "Mode", "ActiveClutch", "ClutchState", "Fault")
+
+
+def motor_values(torque: float, torque_limit: float, enabled: bool) -> tuple[float, ...]:
+    """Setpoints of one inverter (``MOTOR_SIGNALS``): power stage and DC bus on, torque within ±limit while enabled."""
     on = 1.0 if enabled else 0.0
-    return {
-        "InverterOn": 1.0,
-        "DcOn": 1.0,
-        "Enable": on,
-        "ErrorReset": 0.0,
-        "TorqueCommand": torque * on,
-        "TorqueLimitPositive": torque_limit * on,
-        "TorqueLimitNegative": -torque_limit * on,
-    }
+    return (1.0, 1.0, on, 0.0, torque * on, torque_limit * on, -torque_limit * on)
+
+
+def motor_signals(torque: float, torque_limit: float, enabled: bool) -> dict[str, float]:
+    """:func:`motor_values` by signal name."""
+    return dict(zip(MOTOR_SIGNALS, motor_values(torque, torque_limit, enabled), strict=True))
+
+
+def clutch_values(lock_c1: bool, lock_c2: bool, normal_force_c1: float, normal_force_c2: float) -> tuple[float, ...]:
+    """Setpoints of the clutch actuator (``CLUTCH_SIGNALS``): always enabled, an open clutch is commanded."""
+    return (1.0 if lock_c1 else 0.0, 1.0 if lock_c2 else 0.0, 1.0, 0.0, normal_force_c1, normal_force_c2)
 
 
 def clutch_signals(sp: AxleSetpoint) -> dict[str, float]:
-    """Setpoints of the clutch actuator (always enabled: an open clutch is commanded, not left floating)."""
-    return {
-        "LockC1": float(sp.clutch_lock_c1),
-        "LockC2": float(sp.clutch_lock_c2),
-        "Enable": 1.0,
-        "ErrorReset": 0.0,
-        "NormalForceC1": sp.clutch_normal_force_c1,
-        "NormalForceC2": sp.clutch_normal_force_c2,
-    }
+    """:func:`clutch_values` of ``sp`` by signal name."""
+    values = clutch_values(sp.clutch_lock_c1, sp.clutch_lock_c2, sp.clutch_normal_force_c1, sp.clutch_normal_force_c2)
+    return dict(zip(CLUTCH_SIGNALS, values, strict=True))
 
 
 def setpoint_signals(sp: AxleSetpoint, torque_limit: float) -> dict[str, dict[str, float]]:
@@ -80,15 +83,14 @@ def setpoint_signals(sp: AxleSetpoint, torque_limit: float) -> dict[str, dict[st
     }
 
 
+def mode_values(m: ModeBroadcast) -> tuple[float, ...]:
+    """The signals of the mode broadcast (``MODE_SIGNALS``)."""
+    return (float(m.forced), float(m.mode), float(m.active_clutch), float(m.clutch_state), float(m.fault))
+
+
 def mode_signals(m: ModeBroadcast) -> dict[str, float]:
-    """The signals of the mode broadcast."""
-    return {
-        "Forced": float(m.forced),
-        "Mode": float(m.mode),
-        "ActiveClutch": float(m.active_clutch),
-        "ClutchState": float(m.clutch_state),
-        "Fault": float(m.fault),
-    }
+    """:func:`mode_values` by signal name."""
+    return dict(zip(MODE_SIGNALS, mode_values(m), strict=True))
 
 
 def motor_enabled(signals: Mapping[str, float]) -> bool:

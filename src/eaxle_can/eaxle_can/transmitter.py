@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import operator
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 
 from eaxle_can.codec import FrameCodec
-from eaxle_can.dbc import BusSpec, FrameSpec
+from eaxle_can.dbc import BusSpec, DbcError, FrameSpec
 from eaxle_can.e2e import Profile2Protector
 
 
@@ -23,6 +23,7 @@ class _Slot:
         self.protector = Profile2Protector(spec.e2e) if spec.e2e is not None else None
         self.sent = 0
         self.build: Callable[[Mapping[str, float]], bytes] | None = None
+        self.send: Callable[[Sequence[float]], bytes] | None = None  # values in DBC order
 
 
 class Transmitter:
@@ -46,26 +47,60 @@ class Transmitter:
         return self.payload_of(name)(signals)
 
     def payload_of(self, name: str) -> Callable[[Mapping[str, float]], bytes]:
-        """:meth:`payload` of frame ``name`` as one function (what a node calls every cycle)."""
+        """:meth:`payload` of frame ``name`` as one function."""
         slot = self._slots[name]
         if slot.build is None:
             slot.build = self._builder(slot)
         return slot.build
 
+    def sender(self, name: str, names: Sequence[str]) -> Callable[[Sequence[float]], bytes]:
+        """The protected payload of frame ``name`` from the values of its data signals listed as ``names``.
+
+        What a node calls every cycle: ``names`` is checked once here (every data signal exactly
+        once, in any order; else :class:`~eaxle_can.dbc.DbcError`), then each call takes a tuple.
+        """
+        slot = self._slots[name]
+        if sorted(names) != sorted(slot.codec.names):
+            wrong = {
+                "missing": [n for n in slot.codec.names if n not in names],
+                "not in the frame": [n for n in names if n not in slot.codec.names],
+                "repeated": sorted({n for n in names if list(names).count(n) > 1}),
+            }
+            what = "; ".join(f"{k} {', '.join(v)}" for k, v in wrong.items() if v)
+            raise DbcError(f"{name} has the data signals {', '.join(slot.codec.names)}: {what}")
+        send = self._send(slot)
+        if tuple(names) == slot.codec.names:
+            return send
+        pick = operator.itemgetter(*(list(names).index(n) for n in slot.codec.names))
+        return lambda values: send(pick(values))
+
+    def _send(self, slot: _Slot) -> Callable[[Sequence[float]], bytes]:
+        """Values in DBC order → the payload, clamped, counted and protected."""
+        if slot.send is not None:
+            return slot.send
+        send = slot.codec.sender(slot.protector)
+
+        def payload(values: Sequence[float]) -> bytes:
+            data, changed = send(values)
+            if changed:
+                self.clamped += changed
+            slot.sent += 1
+            return data
+
+        slot.send = payload
+        return payload
+
     def _builder(self, slot: _Slot) -> Callable[[Mapping[str, float]], bytes]:
-        values, send, size = slot.values, slot.codec.sender(slot.protector), slot.size
+        values, send, size = slot.values, self._send(slot), slot.size
 
         def payload(signals: Mapping[str, float]) -> bytes:
             try:
                 if len(signals) != size:
                     raise KeyError
-                data, changed = send(values(signals))
+                ordered = values(signals)
             except KeyError:
                 names, got = ", ".join(slot.codec.names), ", ".join(signals)
                 raise KeyError(f"{slot.spec.name} takes exactly the signals {names}; got {got}") from None
-            if changed:
-                self.clamped += changed
-            slot.sent += 1
-            return data
+            return send(ordered)
 
         return payload

@@ -221,3 +221,22 @@ def test_a_vcu_frame_without_a_builder_is_refused_at_start(make_graph: Any, tmp_
     g = make_graph(**{"bridge.dbc": str(dbc)})
     with pytest.raises(DbcError, match="VCU frame VcuHeartbeat has no builder in the bridge"):
         g.add(BridgeNode)
+
+
+def test_the_mirror_is_built_only_while_can_tx_has_a_subscriber(make_graph: Any, bus: BusSpec) -> None:
+    """Every frame goes on the bus; can_msgs/Frame on CAN_TX only while someone (a recorder, a node) subscribes."""
+    g = make_graph()
+    g.add(Commander)
+    g.add(BridgeNode)
+    g.add(EcuNode)
+    realized = g.collect(ECU_AXLE_CMD.name)
+    g.run(until=0.1)
+    assert g.topics[CAN_TX.name].published == 0
+    assert (realized[-1].motor_torque_left, realized[-1].clutch_normal_force_c1) == (10.0, 2000.0)  # sent all along
+    tx = g.collect(CAN_TX.name)
+    g.run(until=0.2)
+    assert len(tx) == sum(round(0.1 / f.cycle_time) for f in bus.sent_by(BRIDGE_NODE))
+    # the E2E counters ran on while unmirrored: the first mirrored left setpoint is its 101st frame
+    first_left = next(m for m in tx if m.id == bus.frame("MotorSetpointsLeft").frame_id)
+    assert decode(bus, first_left)["TorqueCommand"] == 10.0
+    assert first_left.data[1] & 0x0F == 101 % 16

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from eaxle_can.codec import EncodeError, FrameCodec, RangeError, codecs
-from eaxle_can.dbc import COUNTER_SIGNAL, CRC_SIGNAL, BusSpec
+from eaxle_can.dbc import COUNTER_SIGNAL, CRC_SIGNAL, BusSpec, DbcError
 from eaxle_can.e2e import Profile2Protector
 from eaxle_can.transmitter import Transmitter
 
@@ -202,3 +202,32 @@ def test_codecs_cover_every_frame(bus: BusSpec) -> None:
     table = codecs(bus)
     assert set(table) == {f.name for f in bus.frames}
     assert table["SupervisorMode"].names == ("Forced", "Mode", "ActiveClutch", "ClutchState", "Fault")
+
+
+def test_the_transmitter_sends_values_given_in_any_order_of_the_signal_names(bus: BusSpec) -> None:
+    """``Transmitter.sender`` takes a tuple in the caller's signal order: the frame ``payload`` builds by name."""
+    frame = bus.frame("ClutchSetpoints")
+    signals = {"LockC1": 1.0, "LockC2": 0.0, "Enable": 1.0, "ErrorReset": 0.0, "NormalForceC1": 1500.0,
+               "NormalForceC2": 9000.0}  # fmt: skip
+    names = tuple(reversed(signals))  # not the DBC order
+    by_name, by_tuple = Transmitter(bus, [frame.sender]), Transmitter(bus, [frame.sender])
+    send = by_tuple.sender(frame.name, names)
+    for _ in range(3):  # the E2E counter advances alike
+        assert send(tuple(signals[n] for n in names)) == by_name.payload(frame.name, signals)
+    assert by_tuple.clamped == by_name.clamped == 3  # 9000 N clamped to the signal's maximum, counted alike
+
+
+@pytest.mark.parametrize(
+    ("names", "wrong"),
+    [
+        (("LockC1", "LockC2", "Enable", "ErrorReset", "NormalForceC1"), "missing NormalForceC2"),
+        (("LockC1", "LockC2", "Enable", "ErrorReset", "NormalForceC1", "NormalForceC2", "Mode"), "not in the frame Mode"),
+        (("LockC1", "LockC1", "Enable", "ErrorReset", "NormalForceC1", "NormalForceC2"), "missing LockC2; repeated LockC1"),
+    ],
+)
+def test_the_transmitter_refuses_signal_names_that_are_not_the_frames(
+    bus: BusSpec, names: tuple[str, ...], wrong: str
+) -> None:
+    tx = Transmitter(bus, [bus.frame("ClutchSetpoints").sender])
+    with pytest.raises(DbcError, match=f"ClutchSetpoints has the data signals LockC1, .*: {wrong}$"):
+        tx.sender("ClutchSetpoints", names)

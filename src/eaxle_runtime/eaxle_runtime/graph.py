@@ -106,11 +106,16 @@ class Topic:
 
 
 class _Publisher:
-    __slots__ = ("msg_type", "publish")
+    __slots__ = ("_topic", "msg_type", "publish")
 
     def __init__(self, graph: Graph, topic: Topic) -> None:
+        self._topic = topic
         self.msg_type = topic.msg_type
         self.publish = graph._publisher(topic)
+
+    def get_subscription_count(self) -> int:
+        """The topic's subscribers and sinks (the recorder, a live view) now."""
+        return len(self._topic.callbacks) + len(self._topic.sinks)
 
 
 class _Client:

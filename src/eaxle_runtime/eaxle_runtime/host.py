@@ -67,7 +67,7 @@ BEST_EFFORT = Qos(depth=1, reliability="best_effort")
 
 
 class Publisher(Protocol, Generic[M]):
-    """Publishes messages of one type on one topic (rclpy's ``Publisher``: ``msg_type``, ``publish``)."""
+    """Publishes messages of one type on one topic (rclpy's ``Publisher``, with its subscription count)."""
 
     @property
     def msg_type(self) -> type[M]:
@@ -75,6 +75,12 @@ class Publisher(Protocol, Generic[M]):
 
     def publish(self, msg: M) -> None:
         """Send ``msg`` to every subscriber (and the recorder)."""
+
+    def get_subscription_count(self) -> int:
+        """How many subscriptions (a recorder's and a live view's among them) the topic has now.
+
+        A node may skip building a message nobody takes, as rclpy nodes do (the bridge's CAN mirror).
+        """
 
 
 class Timer(Protocol):
