@@ -36,6 +36,7 @@ from eaxle_can.setpoints import (
     MODE_SIGNALS,
     MOTOR_SETPOINTS,
     MOTOR_SIGNALS,
+    SAFE,
     ModeBroadcast,
     clutch_values,
     mode_values,
@@ -121,8 +122,9 @@ class BridgeNode:
     def builders(self) -> dict[str, tuple[tuple[str, ...], Values]]:
         """Every frame the bridge sends, by DBC frame name: its signal names and their values."""
         limit = self.axle.motor.t_max
-        safe_motor = motor_values(0.0, limit, False)
-        safe_clutch = clutch_values(False, False, 0.0, 0.0)
+        safe_motor = motor_values(SAFE.motor_torque_left, limit, SAFE.motors_enabled)  # both sides alike
+        safe_clutch = clutch_values(SAFE.clutch_lock_c1, SAFE.clutch_lock_c2, SAFE.clutch_normal_force_c1,
+                                    SAFE.clutch_normal_force_c2)  # fmt: skip
 
         def left(c: AxleCommand | None) -> tuple[float, ...]:
             return safe_motor if c is None else motor_values(c.motor_torque_left, limit, True)

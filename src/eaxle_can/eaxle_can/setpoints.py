@@ -19,7 +19,7 @@ MODE = "SupervisorMode"
 class AxleSetpoint(NamedTuple):
     """The actuator part of an AxleCommand: motor torques T_m* (N·m), normal forces F_N* (N), lock requests.
 
-    A named tuple: immutable, and built once per AxleCommand (1 kHz) at a fraction of a frozen dataclass's cost.
+    A named tuple: immutable, and built at a fraction of a frozen dataclass's cost.
     """
 
     motor_torque_left: float = 0.0

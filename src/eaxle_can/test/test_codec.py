@@ -204,6 +204,9 @@ def test_codecs_cover_every_frame(bus: BusSpec) -> None:
     assert table["SupervisorMode"].names == ("Forced", "Mode", "ActiveClutch", "ClutchState", "Fault")
 
 
+CLUTCH = ("LockC1", "LockC2", "Enable", "ErrorReset", "NormalForceC1", "NormalForceC2")  # ClutchSetpoints' data
+
+
 def test_the_transmitter_sends_values_given_in_any_order_of_the_signal_names(bus: BusSpec) -> None:
     """``Transmitter.sender`` takes a tuple in the caller's signal order: the frame ``payload`` builds by name."""
     frame = bus.frame("ClutchSetpoints")
@@ -220,9 +223,9 @@ def test_the_transmitter_sends_values_given_in_any_order_of_the_signal_names(bus
 @pytest.mark.parametrize(
     ("names", "wrong"),
     [
-        (("LockC1", "LockC2", "Enable", "ErrorReset", "NormalForceC1"), "missing NormalForceC2"),
-        (("LockC1", "LockC2", "Enable", "ErrorReset", "NormalForceC1", "NormalForceC2", "Mode"), "not in the frame Mode"),
-        (("LockC1", "LockC1", "Enable", "ErrorReset", "NormalForceC1", "NormalForceC2"), "missing LockC2; repeated LockC1"),
+        ((*CLUTCH[:5],), "missing NormalForceC2"),
+        ((*CLUTCH, "Mode"), "not in the frame Mode"),
+        (("LockC1", *CLUTCH[:1], *CLUTCH[2:]), "missing LockC2; repeated LockC1"),
     ],
 )
 def test_the_transmitter_refuses_signal_names_that_are_not_the_frames(
