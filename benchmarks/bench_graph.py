@@ -1,17 +1,19 @@
 """Real-time factor of the whole embedded graph on Scenario II (80 km/h, 5°, Mode 2A), with and without recording.
 
 The graph of ``eaxle run``: plant ``sim``, ``supervisor``, ``allocator`` and the CAN ``bridge``
-(mirroring its frames on /eaxle/can/tx). Prints ``figure <name> <value> <unit>`` lines (DESIGN §7)
-and where the time of a simulated millisecond goes, node by node.
+(mirroring its frames on /eaxle/can/tx while recording). Prints ``figure <name> <value> <unit>``
+lines and where the time of a simulated millisecond goes, node by node.
 """
 
 from __future__ import annotations
 
 import collections
+import signal
 import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+from types import CodeType, FrameType
 from typing import Any
 
 from eaxle_bringup import scenarios
@@ -34,29 +36,50 @@ def rtf(record: Path | None) -> float:
     return result.t_end / (time.perf_counter() - t0)
 
 
-def per_node(seconds: float = 6.0) -> dict[str, float]:
-    """µs per simulated ms spent in each node's callbacks (timers and subscriptions), unrecorded."""
+def per_node(seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
+    """µs of CPU per simulated ms spent in each node's callbacks (timers and subscriptions), unrecorded.
+
+    Sampled, not wrapped: every ``interval`` s of the process's CPU time (``ITIMER_PROF``) the
+    sample goes to the node whose callback is on the Python stack, else to the graph (queue,
+    timers, dispatch); the run's CPU time is shared out in proportion. A wrapper's clock reads
+    would cost more than many small callbacks do, and wall time counts the other jobs on a loaded
+    machine.
+    """
     graph, _ = build(config(None))
-    spent: dict[str, float] = collections.defaultdict(float)
+    owner: dict[CodeType, str] = {}
 
-    def timed(node: str, fn: Callable[..., Any]) -> Callable[..., Any]:
-        def call(*args: Any) -> Any:
-            t = time.perf_counter()
-            try:
-                return fn(*args)
-            finally:
-                spent[node] += time.perf_counter() - t
+    def note(node: str, fn: Callable[..., Any]) -> Callable[..., Any]:
+        code = getattr(getattr(fn, "__func__", fn), "__code__", None)
+        if code is not None:
+            owner[code] = node if owner.get(code, node) == node else f"{owner[code]}|{node}"
+        return fn  # unchanged: only noted
 
-        return call
+    graph.instrument(note)
+    samples: collections.Counter[str] = collections.Counter()
 
-    graph.instrument(timed)
-    with graph:
-        t0 = time.perf_counter()
-        result = graph.run(until=seconds)
-        wall = time.perf_counter() - t0
-    out = {node: s / result.t_end * 1e3 for node, s in spent.items()}
-    out["graph (queue, timers, dispatch)"] = wall / result.t_end * 1e3 - sum(out.values())
-    return out
+    def sample(signum: int, frame: FrameType | None) -> None:
+        while frame is not None:
+            node = owner.get(frame.f_code)
+            if node is not None:
+                samples[node] += 1
+                return
+            frame = frame.f_back
+        samples["graph (queue, timers, dispatch)"] += 1
+
+    previous = signal.signal(signal.SIGPROF, sample)
+    try:
+        with graph:
+            cpu = time.process_time()
+            signal.setitimer(signal.ITIMER_PROF, interval, interval)
+            result = graph.run(until=seconds)
+            signal.setitimer(signal.ITIMER_PROF, 0.0)
+            cpu = time.process_time() - cpu
+    finally:
+        signal.setitimer(signal.ITIMER_PROF, 0.0)
+        signal.signal(signal.SIGPROF, previous)
+    us_per_ms = cpu / result.t_end * 1e3
+    total = sum(samples.values())
+    return {node: n / total * us_per_ms for node, n in samples.items()}
 
 
 def main() -> None:
@@ -68,7 +91,7 @@ def main() -> None:
     print(f"figure graph_rtf_recorded {recorded:.1f} x")
     print(f"figure graph_us_per_sim_ms {1e3 / plain:.1f} us")
     for node, us in sorted(per_node().items(), key=lambda kv: -kv[1]):
-        print(f"  {node:<34} {us:6.1f} µs per simulated ms")
+        print(f"  {node:<34} {us:6.1f} µs of CPU per simulated ms")
 
 
 if __name__ == "__main__":

@@ -78,8 +78,14 @@ class ApproximateTime:
     def _on_key(self, msg: Any) -> None:
         if self._pending is not None:
             self._release()
-        self._pending = (stamp_ns(msg), msg)
-        self._release_if_complete()
+        t = stamp_ns(msg)
+        queues = self._queues
+        for queue in queues:
+            if not queue or queue[-1][0] < t:
+                self._pending = (t, msg)  # released when the others reach t, or at the next key message
+                return
+        match = self._match
+        self._callback(msg, *[match(queue, t) for queue in queues])  # complete on arrival (the embedded graph)
 
     def _release_if_complete(self) -> None:
         t = self._pending[0]  # type: ignore[index]
@@ -98,12 +104,9 @@ class ApproximateTime:
 
     def _match(self, queue: deque[tuple[int, Any]], t: int) -> Any:
         """The input's match for stamp ``t`` (else its newest before the window, else None); older ones dropped."""
-        if queue and queue[-1][0] == t:  # the usual case: the newest is stamped t, nothing can be nearer
-            newest = queue[-1]
-            if len(queue) > 1:
-                queue.clear()
-                queue.append(newest)
-            return newest[1]
+        newest = queue[-1] if queue else None
+        if newest is not None and newest[0] == t:  # the usual case: the newest is stamped t, nothing can be nearer
+            return newest[1]  # (the older ones left are farther from every later key message: never chosen)
         slop = self._slop
         best: tuple[int, Any] | None = None
         held: tuple[int, Any] | None = None
