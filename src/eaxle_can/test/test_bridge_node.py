@@ -95,11 +95,17 @@ def decode(bus: BusSpec, frame: Any) -> dict[str, float]:
     return FrameCodec(spec).decode_map(bytes(frame.data[: frame.dlc]))
 
 
-def test_closed_loop_through_the_bus(make_graph: Any, bus: BusSpec) -> None:
+def bus_loop(make_graph: Any, commander: type[Commander] = Commander) -> Any:
+    """A graph of ``commander``, the bridge and the ECU emulator on this test's virtual bus."""
     g = make_graph()
-    g.add(Commander)
+    g.add(commander)
     g.add(BridgeNode)
     g.add(EcuNode)
+    return g
+
+
+def test_closed_loop_through_the_bus(make_graph: Any, bus: BusSpec) -> None:
+    g = bus_loop(make_graph)
     tx, rx = g.collect(CAN_TX.name), g.collect(CAN_RX.name)
     feedback = g.collect(CAN_FEEDBACK.name)
     realized = g.collect(ECU_AXLE_CMD.name)
@@ -141,10 +147,7 @@ def test_closed_loop_through_the_bus(make_graph: Any, bus: BusSpec) -> None:
 
 
 def test_safe_setpoints_when_commands_stop(make_graph: Any, bus: BusSpec) -> None:
-    g = make_graph()
-    g.add(StoppingCommander)
-    g.add(BridgeNode)
-    g.add(EcuNode)
+    g = bus_loop(make_graph, StoppingCommander)
     tx = g.collect(CAN_TX.name)
     realized = g.collect(ECU_AXLE_CMD.name)
     diagnostics = g.collect(DIAGNOSTICS.name, DiagnosticArray)
@@ -225,10 +228,7 @@ def test_a_vcu_frame_without_a_builder_is_refused_at_start(make_graph: Any, tmp_
 
 def test_the_mirror_is_built_only_while_can_tx_has_a_subscriber(make_graph: Any, bus: BusSpec) -> None:
     """Every frame goes on the bus; can_msgs/Frame on CAN_TX only while someone (a recorder, a node) subscribes."""
-    g = make_graph()
-    g.add(Commander)
-    g.add(BridgeNode)
-    g.add(EcuNode)
+    g = bus_loop(make_graph)
     realized = g.collect(ECU_AXLE_CMD.name)
     g.run(until=0.1)
     assert g.topics[CAN_TX.name].published == 0
