@@ -59,6 +59,8 @@ FRAME_FIELDS = ("id", "is_rtr", "is_extended", "is_error", "dlc", "data")
 POLL_LIMIT = 1000
 #: A frame's signal values from the fresh AxleCommand (None: none fresh, the safe setpoints).
 Values = Callable[[AxleCommand | None], tuple[float, ...]]
+#: One frame a send timer sends: its CAN ID, its signal values, its payload from them (protected, counted).
+Entry = tuple[int, Values, Callable[[tuple[float, ...]], bytes]]
 
 
 @schema
@@ -100,7 +102,7 @@ class BridgeNode:
         AXLE_CMD.subscribe(host, self.on_command)
         MODE.subscribe(host, self.on_mode)
         builders = self.builders()
-        cycles: list[tuple[float, list[tuple[int, Values, Callable[[tuple[float, ...]], bytes]]]]] = []
+        cycles: list[tuple[float, list[Entry]]] = []
         for frame in self.tx.frames():
             if frame.name not in builders:
                 raise DbcError(
@@ -174,7 +176,7 @@ class BridgeNode:
         return self.p.command_timeout * 1e9
 
     # ---- bus ----------------------------------------------------------------------------------
-    def _sender(self, frames: list[tuple[int, Values, Callable[[tuple[float, ...]], bytes]]]) -> Callable[[], None]:
+    def _sender(self, frames: list[Entry]) -> Callable[[], None]:
         """The timer callback sending ``frames`` (id, signal values, payload) in order, mirrored while subscribed."""
         port_send, publish, host = self.port.send, self.pub_tx.publish, self.host
         subscribed, header, frame = self.pub_tx.get_subscription_count, self._header, self._frame
