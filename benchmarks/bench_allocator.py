@@ -2,8 +2,9 @@
 
 Each call allocates a request drawn from a fixed pseudo-random set (T_Σ* up to 1.2·(1 + λ)T_0,
 ΔT_w* of either sign, motor speeds across the whole envelope) at the shipped Table 3 axle. Also
-timed: the TV controller step, the TvStatus boundaries (eqs. 23, 30) and the whole per-AxleState
-domain work of the allocator node (controller + allocation + boundaries + clutch command).
+timed: the TV controller step, the traction-control step, the TvStatus boundaries (eqs. 23, 30)
+and the whole per-AxleState domain work of the allocator node (controller + traction control +
+allocation + boundaries + clutch command).
 Printed as ``figure <name> <value> <unit>`` lines (``make bench``). Goal: allocator p99 < 50 µs.
 """
 
@@ -22,6 +23,7 @@ from eaxle_tv.allocation import Allocator
 from eaxle_tv.allocator_node import AllocatorNode
 from eaxle_tv.clutchcmd import ClutchCommander, LeadState
 from eaxle_tv.step import AllocatorConfig
+from eaxle_tv.traction import TractionControl, TractionState
 from eaxle_tv.yawcontrol import TvState, YawController
 
 CALLS = 50_000
@@ -96,12 +98,24 @@ def main() -> None:
     print(f"figure tv_controller_p50_us {p50:.2f} us")
     print(f"figure tv_controller_p99_us {p99:.2f} us")
 
+    traction = TractionControl(p.vehicle, p.traction)
+    slipping = TractionState()  # a wheel past its slip limit: the limiter's whole path
+    for _ in range(50):
+        slipping, _ = traction.step(slipping, 5.0, 0.0, 0.0, (30.0, 22.0), (300.0, 0.0), (300.0, 0.0), 1e-3)
+
+    def traction_step(i: int) -> object:
+        return traction.step(slipping, 5.0, 0.0, 0.0, (30.0, 22.0), (300.0, 0.0), (300.0, 0.0), 1e-3)
+
+    p50, p99 = percentiles(timed(traction_step, CALLS))
+    print(f"figure traction_control_p99_us {p99:.2f} us")
+
     lead = LeadState()
 
     def node_step(i: int) -> object:
         t_sum, _, clutch, w_l, w_r, slip, slip1, slip2 = cases[i & 1023]
         _, tv = controller.step(state, 0.05, 20.0, 0.3, 1e-3)
-        a = allocator.allocate(t_sum, tv.delta_tw_request, Mode.MODE_2A, clutch, w_l, w_r, slip)
+        _, tc = traction.step(slipping, 5.0, 0.0, 0.0, (30.0, 22.0), (300.0, 0.0), (300.0, 0.0), 1e-3)
+        a = allocator.allocate(t_sum, tv.delta_tw_request, Mode.MODE_2A, clutch, w_l, w_r, slip, traction=tc.limits)
         allocator.feasible_delta_tw(t_sum, tv.delta_tw_request, w_l, w_r)
         return commander.step(lead, Mode.MODE_2A, clutch, a.t_c1, a.t_c2, slip1, slip2, 1e-3)
 

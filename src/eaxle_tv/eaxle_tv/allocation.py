@@ -1,7 +1,8 @@
 """The static mapping inverted: (T_Σ*, ΔT_w*) → (T_mL*, T_mR*, T_c*) (paper §3.2–3.4).
 
 Traction only: 0 ≤ T_m ≤ T_lim(ω_m) per side (:mod:`eaxle_model.envelope` at the current motor
-speeds) and T_wL, T_wR ≥ 0. The priority is the paper's boundary definition (§3.3): first the
+speeds), 0 ≤ T_wL ≤ T_wL,max and 0 ≤ T_wR ≤ T_wR,max (the traction control's slip limits,
+:mod:`eaxle_tv.traction`; none: ∞). The priority is the paper's boundary definition (§3.3): first the
 T_Σ nearest T_Σ*; at that T_Σ the ΔT_w nearest ΔT_w* (the largest |ΔT_w| toward the request when
 the request is out of reach); among the remaining solutions the least |T_c| (least slip loss).
 An infeasible request thus gets the nearest feasible point in that lexicographic order.
@@ -23,9 +24,9 @@ The solver works in the frame of the active clutch: the "driving" side is the on
 ring the clutch holds (left for C1), ``u = i_w T_m`` of that side, ``v = i_w T_m`` of the other,
 T_w,drv = u − k_1 c, T_w,oth = v + k_2 c (eq. 15); C2 is the mirror image (eq. 15 with L and R
 swapped, ΔT_w → −ΔT_w). For a fixed c the feasible (T_w,drv, T_w,oth) form a rectangle whose
-bounds are affine in c on each side of c = 0, so each stage is a one-dimensional problem with its
-optimum at an end of an interval: the closed forms below, which the tests hold equal to
-``scipy.optimize.linprog``.
+bounds are minima (upper) and maxima (lower) of affine functions of c, so each stage is a
+one-dimensional problem in c with a concave piecewise-linear objective, its optimum at an end of an
+interval or at a kink: the closed forms below, which the tests hold equal to ``scipy.optimize.linprog``.
 """
 
 from __future__ import annotations
@@ -80,37 +81,100 @@ class Allocation(NamedTuple):
         return self.t_sum_saturated or self.delta_tw_saturated
 
 
-def t_sum_max(a: float, b: float, k1: float, k2: float, c_lo: float) -> float:
-    """Largest T_Σ: both motors at their limits and the clutch at its most negative torque.
+Line = tuple[float, float]  # α + β·c, N·m, as a function of the clutch torque c
 
-    T_Σ = u + v − (k_1 − k_2)c (eq. 18); c < 0 needs v ≥ k_2|c| to keep T_w,oth ≥ 0.
+
+def max_of_min(lines: tuple[Line, ...], lo: float, hi: float) -> float:
+    """max over c ∈ [lo, hi] of min_i(α_i + β_i c): a concave piecewise-linear function, so at an end or a kink.
+
+    Lines with an infinite α (an absent traction limit) never bind and are left out.
     """
-    return a + b + (k1 - k2) * min(-c_lo, b / k2)
+    finite = [line for line in lines if line[0] < math.inf]
+    if hi <= lo:  # a single point (Mode 1: c = 0)
+        return _min_at(finite, lo)
+    best = max(_min_at(finite, lo), _min_at(finite, hi))
+    n = len(finite)
+    for i in range(n):
+        a1, b1 = finite[i]
+        for j in range(i + 1, n):
+            a2, b2 = finite[j]
+            if b1 != b2:
+                c = (a2 - a1) / (b1 - b2)
+                if lo < c < hi:
+                    value = _min_at(finite, c)
+                    if value > best:
+                        best = value
+    return best
 
 
-def delta_tw_range(a: float, b: float, k1: float, k2: float, c_lo: float, c_hi: float, s: float) -> tuple[float, float]:
-    """(min, max) of ΔT_w,frame = T_w,drv − T_w,oth at T_Σ = s, for c ∈ [c_lo, c_hi] ∋ 0.
+def _min_at(lines: list[Line], c: float) -> float:
+    """min_i(α_i + β_i c)."""
+    out = math.inf
+    for al, be in lines:
+        v = al + be * c
+        if v < out:
+            out = v
+    return out
 
-    For c ≥ 0 the maximum is at c = 0 (min(2a − s, s), eq. 23) and the minimum at the largest
-    feasible c, max(−s, s − 2b − 2k_2 c); with c = (2T_0 − s)/(k_1 − k_2) that is −G_tv(2T_0 − s)
-    (eq. 26). For c = −e ≤ 0 the maximum min(2a − s + 2k_1 e, s) grows with e and the minimum
-    max(−s + 2k_1 e, s − 2b + 2k_2 e) does too. Returns (inf, −inf) if no c is feasible.
+
+def clutch_interval(
+    a: float, b: float, k1: float, k2: float, c_lo: float, c_hi: float, w_drv: float, w_oth: float
+) -> tuple[float, float]:
+    """The c for which the wheel-torque box 0 ≤ T_w,drv ≤ w_drv, 0 ≤ T_w,oth ≤ w_oth is not empty.
+
+    T_w,drv = u − k_1 c ∈ [max(0, −k_1 c), min(w_drv, a − k_1 c)] and T_w,oth = v + k_2 c ∈
+    [max(0, k_2 c), min(w_oth, b + k_2 c)] (eq. 15 with 0 ≤ u ≤ a, 0 ≤ v ≤ b); always holds c = 0.
     """
-    lo = math.inf
-    hi = -math.inf
+    return max(c_lo, -w_drv / k1, -b / k2), min(c_hi, a / k1, w_oth / k2)
+
+
+def t_sum_max(
+    a: float, b: float, k1: float, k2: float, c_lo: float, c_hi: float, w_drv: float = math.inf, w_oth: float = math.inf
+) -> float:
+    """Largest T_Σ = max_c min(w_drv, a − k_1 c) + min(w_oth, b + k_2 c) (eq. 18 with every upper bound).
+
+    Without traction limits (w = ∞) that is both motors at their limits and the clutch at its most
+    negative torque, a + b + (k_1 − k_2)·min(−c_lo, b/k_2); a traction limit on one wheel lets the
+    clutch move motor torque to the other one.
+    """
+    lo, hi = clutch_interval(a, b, k1, k2, c_lo, c_hi, w_drv, w_oth)
+    lines = ((w_drv + w_oth, 0.0), (w_drv + b, k2), (a + w_oth, -k1), (a + b, k2 - k1))
+    return max_of_min(lines, lo, hi)
+
+
+def delta_tw_range(
+    a: float,
+    b: float,
+    k1: float,
+    k2: float,
+    c_lo: float,
+    c_hi: float,
+    s: float,
+    w_drv: float = math.inf,
+    w_oth: float = math.inf,
+) -> tuple[float, float]:
+    """(min, max) of ΔT_w,frame = T_w,drv − T_w,oth at T_Σ = s over the feasible c.
+
+    For a fixed c the wheel torques lie in a box with bounds L_drv = max(0, −k_1 c), U_drv =
+    min(w_drv, a − k_1 c), L_oth = max(0, k_2 c), U_oth = min(w_oth, b + k_2 c); T_Σ = s is feasible
+    for the c with L_drv + L_oth ≤ s ≤ U_drv + U_oth, an interval, and there ΔT_w reaches
+    max(2L_drv − s, s − 2U_oth) … min(2U_drv − s, s − 2L_oth): convex and concave piecewise-linear
+    in c, extreme at an end of the interval or a kink (:func:`max_of_min`). Without traction limits
+    the maximum is min(2a − s, s) at c = 0 (eq. 23) and, with c = (2T_0 − s)/(k_1 − k_2), the
+    minimum −G_tv(2T_0 − s) (eq. 26). Returns (inf, −inf) if no c is feasible.
+    """
     dk = k1 - k2
-    tol = 1e-12 * (a + b + 1.0)  # rounding at the ends of the T_Σ range
-    if s <= a + b + tol:
-        c_b = max(0.0, min(c_hi, s / k2, (a + b - s) / dk, a / k1))
-        hi = min(2.0 * a - s, s)
-        lo = max(-s, s - 2.0 * b - 2.0 * k2 * c_b)
-    if c_lo < 0.0:
-        e_b = min(-c_lo, s / k1, b / k2)
-        e_a = min(max(0.0, (s - a - b) / dk), e_b)
-        if s - a - b - dk * e_b <= tol:
-            hi = max(hi, min(2.0 * a - s + 2.0 * k1 * e_b, s))
-            lo = min(lo, max(-s + 2.0 * k1 * e_a, s - 2.0 * b + 2.0 * k2 * e_a))
-    return lo, hi
+    c0, c1 = clutch_interval(a, b, k1, k2, c_lo, c_hi, w_drv, w_oth)
+    lo = max(c0, -s / k1, (s - w_drv - b) / k2)
+    hi = min(c1, s / k2, (a + w_oth - s) / k1, (a + b - s) / dk)
+    if lo > hi:
+        tol = 1e-12 * (a + b + 1.0) / k2  # rounding at the end of the T_Σ range
+        if lo - hi > tol:
+            return math.inf, -math.inf
+        lo = hi = 0.5 * (lo + hi)
+    d_hi = max_of_min(((2.0 * w_drv - s, 0.0), (2.0 * a - s, -2.0 * k1), (s, 0.0), (s, -2.0 * k2)), lo, hi)
+    d_lo = -max_of_min(((s, 0.0), (s, 2.0 * k1), (2.0 * w_oth - s, 0.0), (2.0 * b - s, 2.0 * k2)), lo, hi)
+    return d_lo, d_hi
 
 
 def least_clutch_torque(
@@ -132,24 +196,39 @@ def least_clutch_torque(
 
 
 def solve_frame(
-    a: float, b: float, k1: float, k2: float, c_lo: float, c_hi: float, s_req: float, d_req: float
+    a: float,
+    b: float,
+    k1: float,
+    k2: float,
+    c_lo: float,
+    c_hi: float,
+    s_req: float,
+    d_req: float,
+    w_drv: float = math.inf,
+    w_oth: float = math.inf,
 ) -> tuple[float, float, float, float, float]:
-    """Lexicographic allocation in the clutch frame: (u, v, c, s, d) for the request (s_req, d_req)."""
-    s = clip(s_req, 0.0, t_sum_max(a, b, k1, k2, c_lo))
-    lo, hi = delta_tw_range(a, b, k1, k2, c_lo, c_hi, s)
+    """Lexicographic allocation in the clutch frame: (u, v, c, s, d) for the request (s_req, d_req).
+
+    ``w_drv``, ``w_oth``: the traction limits on the two wheels' torques (∞: none).
+    """
+    s = clip(s_req, 0.0, t_sum_max(a, b, k1, k2, c_lo, c_hi, w_drv, w_oth))
+    lo, hi = delta_tw_range(a, b, k1, k2, c_lo, c_hi, s, w_drv, w_oth)
     d = clip(d_req, lo, hi)
     u, v, c = least_clutch_torque(a, b, k1, k2, c_lo, c_hi, s, d)
     return u, v, c, s, d
 
 
-def solve_lock_frame(a: float, b: float, lam: float, k2: float, cap: float, s_req: float) -> tuple[float, float, float]:
+def solve_lock_frame(
+    a: float, b: float, lam: float, k2: float, cap: float, s_req: float, w_drv: float = math.inf
+) -> tuple[float, float, float]:
     """Mode 2B in the clutch frame, T_w,oth = 0 (eq. 34): (u, v, c) for T_Σ* = s_req.
 
-    T_w,drv = u + λ v with c = −v/k_2; |c| ≤ cap bounds v ≤ k_2·cap. The driving side's motor
-    goes first (no lock torque), the overdriven side's adds λ times its own.
+    T_w,drv = u + λ v with c = −v/k_2; |c| ≤ cap bounds v ≤ k_2·cap, the traction limit ``w_drv``
+    bounds T_w,drv. The driving side's motor goes first (no lock torque), the overdriven side's
+    adds λ times its own.
     """
     v_max = min(b, k2 * cap)
-    s = clip(s_req, 0.0, a + lam * v_max)
+    s = clip(s_req, 0.0, min(a + lam * v_max, w_drv))
     v = clip((s - a) / lam, 0.0, v_max)
     u = min(s - lam * v, a)
     return u, v, -v / k2
@@ -190,10 +269,14 @@ class Allocator:
         omega_m_right: float,
         slip_speed: float = 0.0,
         limits: tuple[float, float] | None = None,
+        traction: tuple[float, float] = (math.inf, math.inf),
     ) -> Allocation:
         """Allocate (T_Σ*, ΔT_w*) in ``mode`` with ``clutch`` active; ``slip_speed`` is that clutch's Δω_c (eq. 47).
 
         ``limits``: :meth:`motor_limits` at these speeds, when the caller already has them.
+        ``traction``: upper bounds (T_wL,max, T_wR,max) ≥ 0 on the wheel torques, the traction
+        control's slip limits (:mod:`eaxle_tv.traction`; ∞: none). In Mode 2B only the gripping
+        wheel's applies (the overdriven one carries nothing).
         A non-finite request counts as zero (the supervisor reports it as implausible).
         """
         s_req = t_sum if math.isfinite(t_sum) else 0.0
@@ -205,9 +288,10 @@ class Allocator:
         coupled = mode in _COUPLED and clutch in _CLUTCHES
         mirrored = coupled and clutch == _C2
         a, b = (i_w * lim_r, i_w * lim_l) if mirrored else (i_w * lim_l, i_w * lim_r)
+        w_drv, w_oth = (traction[1], traction[0]) if mirrored else traction
         d_frame = -d_req if mirrored else d_req
         if coupled and mode == _LOCK:
-            u, v, c = solve_lock_frame(a, b, self._lam, self._k2, self._cap_lock, s_req)
+            u, v, c = solve_lock_frame(a, b, self._lam, self._k2, self._cap_lock, s_req, w_drv)
         else:
             c_lo = c_hi = 0.0
             if coupled and abs(slip_speed) >= self._slip_min:
@@ -216,7 +300,7 @@ class Allocator:
                     c_hi = self.slip_capacity(slip_speed)
                 elif sign < 0.0:
                     c_lo = -self.slip_capacity(slip_speed)
-            u, v, c, _, _ = solve_frame(a, b, self._k1, self._k2, c_lo, c_hi, s_req, d_frame)
+            u, v, c, _, _ = solve_frame(a, b, self._k1, self._k2, c_lo, c_hi, s_req, d_frame, w_drv, w_oth)
         return self._finish(u, v, c, mirrored, s_req, d_req)
 
     def feasible_delta_tw(

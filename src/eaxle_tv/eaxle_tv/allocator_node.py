@@ -55,6 +55,9 @@ class AllocatorNode:
             v_x=vehicle.vx if vehicle else 0.0, yaw_rate=vehicle.yaw_rate if vehicle else 0.0,
             omega_m_left=axle.motor_speed_left, omega_m_right=axle.motor_speed_right,
             slip_c1=axle.clutch_slip_speed_c1, slip_c2=axle.clutch_slip_speed_c2,
+            a_x=vehicle.ax if vehicle else 0.0,
+            wheel_left=axle.wheel_speed_left, wheel_right=axle.wheel_speed_right,
+            shaft_left=axle.shaft_torque_left, shaft_right=axle.shaft_torque_right,
         )  # fmt: skip
         a, cc, tv = r.allocation, r.clutch, r.tv
         header = self.host.types.header(now)

@@ -10,8 +10,9 @@
 * **SAFE.** Both clutches open and the motor torque commands ramp to zero at ``safe_torque_ramp``
   per motor (:meth:`~eaxle_tv.allocation.Allocator.ramp_to_zero`); the yaw controller is told that
   nothing of its request was realized.
-* Otherwise one yaw-controller step (paper §5.2, eq. 55), one allocation in the mode in force (§3.2–3.4)
-  and one clutch-command step (eqs. 44–46), as :mod:`eaxle_tv.yawcontrol`,
+* Otherwise one yaw-controller step (paper §5.2, eq. 55), one traction-control step (the slip limit
+  of each driven wheel), one allocation in the mode in force (§3.2–3.4) within those limits and one
+  clutch-command step (eqs. 44–46), as :mod:`eaxle_tv.yawcontrol`, :mod:`eaxle_tv.traction`,
   :mod:`eaxle_tv.allocation` and :mod:`eaxle_tv.clutchcmd` define them.
 
 Only ``solve_time`` reads a clock, and only when given one (``clock``): without it the result of
@@ -30,6 +31,7 @@ from eaxle_model.modes import Clutch, Mode
 from eaxle_params.schema import schema, spec
 from eaxle_tv.allocation import Allocation, Allocator, AllocatorParams
 from eaxle_tv.clutchcmd import ClutchCommand, ClutchCommander, ClutchCommandParams, LeadState
+from eaxle_tv.traction import TractionControl, TractionOutput, TractionParams, TractionState
 from eaxle_tv.vehicle import VehicleModel
 from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, TvState, YawController, YawControlParams
 
@@ -47,6 +49,7 @@ class AllocatorConfig:
     reference: ReferenceParams
     yaw_control: YawControlParams
     allocation: AllocatorParams
+    traction: TractionParams
     clutch_command: ClutchCommandParams
     safe_torque_ramp: float = spec("N·m/s", "motor torque ramp to zero in MODE_SAFE, per motor", 1.0, 1.0e5)
     mode_timeout: float = spec("s", "no ModeState for this long counts as MODE_SAFE", 1.0e-3, 10.0)
@@ -60,6 +63,7 @@ class StepResult(NamedTuple):
     allocation: Allocation
     clutch: ClutchCommand
     tv: TvOutput
+    traction: TractionOutput
     delta_tw_max_mode1: float  # feasible |ΔT_w| at the step's T_Σ* (eq. 23), N·m
     delta_tw_max_mode2a: float  # (eq. 30), N·m
     solve_time: float  # s of wall clock for the allocation (0 without a clock)
@@ -72,7 +76,9 @@ class ControlStep:
         self.allocator = Allocator(p.axle, p.allocation)
         self.controller = YawController(p.vehicle, p.reference, p.yaw_control)
         self.commander = ClutchCommander(p.axle.clutch, p.clutch_command)
+        self.traction = TractionControl(p.vehicle, p.traction)
         self.tv_state = TvState()
+        self.traction_state = TractionState()
         self.lead_state = LeadState()
         self.mode = Mode.MODE_1
         self.clutch = Clutch.NONE
@@ -100,12 +106,18 @@ class ControlStep:
         omega_m_right: float,
         slip_c1: float,
         slip_c2: float,
+        a_x: float,
+        wheel_left: float,
+        wheel_right: float,
+        shaft_left: float,
+        shaft_right: float,
     ) -> StepResult:
         """The control step stamped ``now_ns``.
 
         Inputs (REP 103 signs, SI units): road-wheel angle δ_f (rad), the driver's T_Σ* (N·m),
         v_x (m/s), the measured yaw rate (rad/s), the motor speeds (rad/s), the clutch slips
-        Δω_c1, Δω_c2 (eq. 47, rad/s).
+        Δω_c1, Δω_c2 (eq. 47, rad/s), a_x (m/s²), the rear wheel speeds ω_wL, ω_wR (rad/s) and
+        half-shaft torques T_sL, T_sR (eq. 43, N·m).
         """
         modes = self.modes
         while modes and modes[0][0] < now_ns:
@@ -116,6 +128,11 @@ class ControlStep:
         clutch = self.clutch
         realized = self.allocation.delta_tw if mode != _SAFE else math.nan
         self.tv_state, tv = self.controller.step(self.tv_state, steer, v_x, yaw_rate, dt, realized)
+        last = self.allocation
+        self.traction_state, tc = self.traction.step(
+            self.traction_state, v_x, a_x, yaw_rate, (wheel_left, wheel_right), (shaft_left, shaft_right),
+            (0.5 * (last.t_sum + last.delta_tw), 0.5 * (last.t_sum - last.delta_tw)), dt,
+        )  # fmt: skip
         w_left, w_right = omega_m_left, omega_m_right
         limits = self.allocator.motor_limits(w_left, w_right)  # the step's envelope, for both uses below
         clock = self._clock
@@ -124,11 +141,14 @@ class ControlStep:
             a = self.allocator.ramp_to_zero(self.allocation, self._ramp * dt, t_sum, 0.0)
         else:
             slip = slip_c1 if clutch == _C1 else slip_c2
-            a = self.allocator.allocate(t_sum, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, limits)
+            a = self.allocator.allocate(
+                t_sum, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, limits, tc.limits
+            )
         solve = clock() - start if clock is not None else 0.0
         self.allocation = a
         self.lead_state, cc = self.commander.step(
             self.lead_state, mode, clutch, a.t_c1, a.t_c2, slip_c1, slip_c2, dt
         )
         mode1, mode2a = self.allocator.feasible_delta_tw(t_sum, tv.delta_tw_request, w_left, w_right, limits)
-        return StepResult(mode, a, cc, tv, mode1, mode2a, solve)
+        return StepResult(mode, a, cc, tv, tc, mode1, mode2a, solve)
+

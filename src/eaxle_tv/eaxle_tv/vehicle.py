@@ -25,6 +25,7 @@ class VehicleModel:
     mass: float = spec("kg", "vehicle mass with driver", 50.0, 5000.0)
     wheelbase: float = spec("m", "L, front to rear axle", 0.5, 5.0)
     cg_to_front: float = spec("m", "a, CG to front axle (b = L − a)", 0.05, 4.95)
+    cg_height: float = spec("m", "h, CG height above the ground (longitudinal load transfer)", 0.05, 3.0)
     track_rear: float = spec("m", "t_r, rear track width (eq. 55)", 0.3, 3.0)
     wheel_radius: float = spec("m", "R_w, effective rear tire radius (eq. 55)", 0.05, 1.0)
     cornering_stiffness_front: float = spec("N/rad", "C_f, front axle (both tires)", 1.0e3, 1.0e6)

@@ -7,6 +7,8 @@ stage 1 minimizes |T_Σ − T_Σ*|, stage 2 |ΔT_w − ΔT_w*| with stage 1's op
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.optimize import linprog
 
@@ -23,10 +25,12 @@ def lexicographic(
     t_sum: float,
     delta_tw: float,
     zero_wheel: str | None = None,
+    wheel_max: tuple[float, float] = (math.inf, math.inf),
 ) -> np.ndarray:
     """(T_mL, T_mR, T_c1, T_c2) of the lexicographic optimum.
 
-    ``zero_wheel`` ("left"/"right") pins that wheel's torque to zero (the Mode 2B design case).
+    ``zero_wheel`` ("left"/"right") pins that wheel's torque to zero (the Mode 2B design case);
+    ``wheel_max`` bounds T_wL and T_wR from above (traction limits; ∞: none).
     Variables x = (T_mL, T_mR, T_c1, T_c2, e_Σ, e_Δ, a_1, a_2): e_Σ ≥ |T_Σ − T_Σ*|,
     e_Δ ≥ |ΔT_w − ΔT_w*|, a_i ≥ |T_ci|.
     """
@@ -51,6 +55,10 @@ def lexicographic(
         -unit[3] - a2,
     ]
     rhs = [0.0, 0.0, t_sum, -t_sum, delta_tw, -delta_tw, 0.0, 0.0, 0.0, 0.0]
+    for row, bound in ((w_left, wheel_max[0]), (w_right, wheel_max[1])):
+        if math.isfinite(bound):
+            rows.append(row)  # T_w ≤ T_w,max
+            rhs.append(bound)
     a_eq = []
     b_eq = []
     if zero_wheel is not None:

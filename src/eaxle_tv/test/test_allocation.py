@@ -28,6 +28,9 @@ from . import lpref
 from .strategies import SHIPPED, axles
 
 PARAMS = AllocatorParams(slip_speed_min=0.5)
+NO_LIMIT = (math.inf, math.inf)
+#: Traction limits on a wheel's torque: none, a wheel that may not drive, or anything up to above 2B's (1 + λ)·T_0.
+wheel_limits = st.one_of(st.just(math.inf), st.just(0.0), st.floats(0.0, 1500.0))
 TABLE_3 = Allocator(SHIPPED, PARAMS)
 T_0 = SHIPPED.t0
 speeds = st.floats(0.0, 1.05 * SHIPPED.motor.speed_max)
@@ -58,44 +61,77 @@ def slip_bounds(axle: AxleParams, slip: float, magnitude_slip: float) -> tuple[f
 
 
 def reference(
-    axle: AxleParams, mode: Mode, clutch: Clutch, w_l: float, w_r: float, t_sum: float, delta_tw: float
+    axle: AxleParams,
+    mode: Mode,
+    clutch: Clutch,
+    w_l: float,
+    w_r: float,
+    t_sum: float,
+    delta_tw: float,
+    traction: tuple[float, float] = NO_LIMIT,
 ) -> tuple[float, float, float, float]:
     allocator = Allocator(axle, PARAMS)
     limits = allocator.motor_limits(w_l, w_r)
     slip1, slip2, mag1, mag2 = slip_speeds(axle, w_l, w_r)
     none = (0.0, 0.0)
     if mode == Mode.MODE_1:
-        x = lpref.lexicographic(axle.ratios, limits, none, none, t_sum, delta_tw)
+        x = lpref.lexicographic(axle.ratios, limits, none, none, t_sum, delta_tw, wheel_max=traction)
     elif mode == Mode.MODE_2A:
         c1 = slip_bounds(axle, slip1, mag1) if clutch == Clutch.C1 else none
         c2 = slip_bounds(axle, slip2, mag2) if clutch == Clutch.C2 else none
-        x = lpref.lexicographic(axle.ratios, limits, c1, c2, t_sum, delta_tw)
+        x = lpref.lexicographic(axle.ratios, limits, c1, c2, t_sum, delta_tw, wheel_max=traction)
     else:
         lock = (-axle.clutch.capacity_lock, axle.clutch.capacity_lock)
         c1, c2 = (lock, none) if clutch == Clutch.C1 else (none, lock)
         low = "right" if clutch == Clutch.C1 else "left"  # the wheel the lock overdrives
-        x = lpref.lexicographic(axle.ratios, limits, c1, c2, t_sum, delta_tw, zero_wheel=low)
+        grip = (traction[0], math.inf) if clutch == Clutch.C1 else (math.inf, traction[1])  # only the gripping wheel's
+        x = lpref.lexicographic(axle.ratios, limits, c1, c2, t_sum, delta_tw, zero_wheel=low, wheel_max=grip)
     return float(x[0]), float(x[1]), float(x[2]), float(x[3])
 
 
 def allocate(
-    axle: AxleParams, mode: Mode, clutch: Clutch, w_l: float, w_r: float, t_sum: float, delta_tw: float
+    axle: AxleParams,
+    mode: Mode,
+    clutch: Clutch,
+    w_l: float,
+    w_r: float,
+    t_sum: float,
+    delta_tw: float,
+    traction: tuple[float, float] = NO_LIMIT,
 ) -> Allocation:
     slip1, slip2, _, _ = slip_speeds(axle, w_l, w_r)
     return Allocator(axle, PARAMS).allocate(
-        t_sum, delta_tw, mode, clutch, w_l, w_r, slip1 if clutch == Clutch.C1 else slip2
+        t_sum, delta_tw, mode, clutch, w_l, w_r, slip1 if clutch == Clutch.C1 else slip2, traction=traction
     )
 
 
-@settings(max_examples=600)
-@given(axles(), modes, clutches, speeds, speeds, st.floats(-50.0, 2000.0), st.floats(-2000.0, 2000.0))
-@example(TINY_LOCK, Mode.MODE_2B, Clutch.C1, 0.0, 0.0, 0.0, 0.0)  # HiGHS's presolve called this LP infeasible
+@settings(max_examples=900)
+@given(
+    axles(),
+    modes,
+    clutches,
+    speeds,
+    speeds,
+    st.floats(-50.0, 2000.0),
+    st.floats(-2000.0, 2000.0),
+    st.tuples(wheel_limits, wheel_limits),
+)
+@example(TINY_LOCK, Mode.MODE_2B, Clutch.C1, 0.0, 0.0, 0.0, 0.0, NO_LIMIT)  # HiGHS's presolve called this LP infeasible
+@example(SHIPPED, Mode.MODE_2A, Clutch.C1, 500.0, 500.0, 300.0, -300.0, (0.0, math.inf))  # a wheel that may not drive
 def test_allocation_is_the_lexicographic_lp(
-    axle: AxleParams, mode: Mode, clutch: Clutch, w_l: float, w_r: float, t_sum: float, delta_tw: float
+    axle: AxleParams,
+    mode: Mode,
+    clutch: Clutch,
+    w_l: float,
+    w_r: float,
+    t_sum: float,
+    delta_tw: float,
+    traction: tuple[float, float],
 ) -> None:
-    """Meet T_Σ first, then ΔT_w, then the least |T_c|: the closed form equals linprog to 1e-6 of the scale."""
-    got = allocate(axle, mode, clutch, w_l, w_r, t_sum, delta_tw)
-    want = reference(axle, mode, clutch, w_l, w_r, t_sum, delta_tw)
+    """Meet T_Σ first, then ΔT_w, then the least |T_c|, inside the motor, clutch and traction limits: the
+    closed form equals linprog to 1e-6 of the scale."""
+    got = allocate(axle, mode, clutch, w_l, w_r, t_sum, delta_tw, traction)
+    want = reference(axle, mode, clutch, w_l, w_r, t_sum, delta_tw, traction)
     r = axle.ratios
     scale = r.i_w * 2.0 * axle.motor.t_max + abs(t_sum) + abs(delta_tw)
     t_wl, t_wr = wheel_torques(r, *want)
@@ -106,18 +142,39 @@ def test_allocation_is_the_lexicographic_lp(
 
 
 @settings(max_examples=300)
-@given(axles(), modes, clutches, speeds, speeds, st.floats(-50.0, 2000.0), st.floats(-2000.0, 2000.0))
+@given(
+    axles(),
+    modes,
+    clutches,
+    speeds,
+    speeds,
+    st.floats(-50.0, 2000.0),
+    st.floats(-2000.0, 2000.0),
+    st.tuples(wheel_limits, wheel_limits),
+)
 def test_traction_only_inside_the_envelope(
-    axle: AxleParams, mode: Mode, clutch: Clutch, w_l: float, w_r: float, t_sum: float, delta_tw: float
+    axle: AxleParams,
+    mode: Mode,
+    clutch: Clutch,
+    w_l: float,
+    w_r: float,
+    t_sum: float,
+    delta_tw: float,
+    traction: tuple[float, float],
 ) -> None:
-    """0 ≤ T_m ≤ T_lim(ω_m), T_w ≥ 0 and |T_c| within capacity, whatever the request."""
-    got = allocate(axle, mode, clutch, w_l, w_r, t_sum, delta_tw)
+    """0 ≤ T_m ≤ T_lim(ω_m), 0 ≤ T_w ≤ its traction limit and |T_c| within capacity, whatever the request."""
+    got = allocate(axle, mode, clutch, w_l, w_r, t_sum, delta_tw, traction)
     lim_l, lim_r = Allocator(axle, PARAMS).motor_limits(w_l, w_r)
     eps = 1e-9 * (1.0 + axle.ratios.i_w * axle.motor.t_max)
     assert -eps <= got.t_m_left <= lim_l + eps
     assert -eps <= got.t_m_right <= lim_r + eps
     t_wl, t_wr = wheel_torques(axle.ratios, got.t_m_left, got.t_m_right, got.t_c1, got.t_c2)
     assert t_wl >= -eps and t_wr >= -eps
+    grip_only = mode == Mode.MODE_2B  # the overdriven wheel carries nothing whatever its limit
+    if not (grip_only and clutch == Clutch.C2):
+        assert t_wl <= traction[0] + eps
+    if not (grip_only and clutch == Clutch.C1):
+        assert t_wr <= traction[1] + eps
     cap = axle.clutch.capacity_lock if mode == Mode.MODE_2B else axle.clutch.capacity_slip
     assert abs(got.t_c1) <= cap + eps and abs(got.t_c2) <= cap + eps
     assert got.t_c1 == 0.0 or got.t_c2 == 0.0

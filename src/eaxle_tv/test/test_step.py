@@ -20,7 +20,9 @@ VALUES = paramfile.for_node("allocator", AllocatorNode.DEFAULTS)
 P = build(AllocatorConfig, VALUES.values, VALUES.sources)
 OMEGA_D, OMEGA_O = unit_speeds(P.axle.ratios, 500.0)  # split ring and output at 500 rad/s (eq. 2)
 DRIVING = {"steer": 0.0, "t_sum": 300.0, "v_x": 10.0, "yaw_rate": 0.0, "omega_m_left": 500.0, "omega_m_right": 500.0,
-           "slip_c1": OMEGA_D - OMEGA_O, "slip_c2": OMEGA_D - OMEGA_O}  # fmt: skip
+           "slip_c1": OMEGA_D - OMEGA_O, "slip_c2": OMEGA_D - OMEGA_O,
+           "a_x": 0.0, "wheel_left": 10.0 / 0.225, "wheel_right": 10.0 / 0.225, "shaft_left": 150.0,
+           "shaft_right": 150.0}  # fmt: skip
 
 
 def test_a_mode_applies_from_the_first_step_after_its_stamp() -> None:

@@ -19,6 +19,7 @@ CAR = VehicleModel(
     mass=275.0,
     wheelbase=1.53,
     cg_to_front=0.8109,
+    cg_height=0.28,
     track_rear=1.2,
     wheel_radius=0.22,
     cornering_stiffness_front=32000.0,

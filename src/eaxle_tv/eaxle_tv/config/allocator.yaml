@@ -9,6 +9,7 @@ allocator:
       mass: 275.0                 # kg, with driver (sim.yaml vehicle.mass)
       wheelbase: 1.55             # m (sim.yaml vehicle.wheelbase)
       cg_to_front: 0.8215         # m, a = (1 − 0.47)·L: 47 % of the weight on the front axle (sim.yaml)
+      cg_height: 0.28             # m (sim.yaml vehicle.cg_height), for the traction control's normal loads
       track_rear: 1.2             # m, t_r of eq. 55 (sim.yaml vehicle.track_rear)
       wheel_radius: 0.225         # m, R_w of eq. 55 (sim.yaml vehicle.wheel_radius)
       cornering_stiffness_front: 33000.0  # N/rad, front axle: 2 × the plant's tire K_y at its static 634 N load
@@ -32,6 +33,18 @@ allocator:
       min_speed: 3.0              # m/s, no yaw control below (launch, parking)
     allocation:
       slip_speed_min: 0.5         # rad/s, a Mode 2A clutch below this |Δω_c| gets no torque (direction unknown)
+    traction:                     # slip limit per driven wheel, every mode (README: Traction control)
+      enabled: true
+      peak_slip_per_mu: 0.0772    # 1, κ_peak/μ = Bx_peak·C_x/c_x = 1.404·1.65/30 of sim.yaml's tire (C_x = 1.65, E_x = 0, c_x = 30)
+      slip_margin: 1.3            # 1, ρ: the limit 30 % beyond the estimated peak slip (the estimate then rises quickly; ≥ 0.98 of the peak force)
+      mu_min: 1.0                 # 1, the slip limit never assumes less friction: κ_max ≥ 0.10, what a launch needs to build the contact deflection
+      estimate_time: 0.005        # s, low-pass of μ̂
+      wheel_inertia: 0.3          # kg·m², J_w (sim.yaml vehicle.wheel_inertia)
+      relaxation_length: 0.12     # m, σ_κ of the slip observer (sim.yaml tire.relaxation_long)
+      time_constant: 0.03         # s, τ: the slip approaches its limit no faster
+      kp: 300.0                   # N·m·s/m of slip speed above s*: ≈ 130 rad/s with the wheel's ≈ 0.5 kg·m² (2B)
+      ki: 10000.0                 # N·m/m: integral time 30 ms
+      release_margin: 20.0        # N·m: lift the limit once it stands this far above the wheel's torque
     clutch_command:
       lag_compensation: true      # lead (1 + τ_a s)/(1 + τ_f s) against the ball-ramp lag τ_a = 30 ms (axle.yaml)
       lead_filter_time: 0.005     # s, τ_f: the lag the compensated actuator keeps

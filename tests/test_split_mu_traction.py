@@ -1,0 +1,37 @@
+"""Scenario I over the high-μ side's friction: with traction control, forced 2B escapes sooner than Mode 1.
+
+The escape advantage must not hang on the calibrated μ_high = 3.2: with a slip limit per driven
+wheel (``allocator.traction``) the locked pair no longer spins up on the falling side of the Magic
+Formula, so 2B escapes sooner than Mode 1 wherever the gripping wheel can carry more than Mode 1
+gives it, and ≥ 1.8× sooner where it carries most of (1 + λ)·T_0.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from eaxle_analysis.metrics import EscapeMetrics
+
+from .closedloop import metrics_of, record
+
+SCENARIO = "scenario1_split_mu"
+
+
+def escape(root: Path, mu_high: float, mode: str, clutch: str | None = None) -> EscapeMetrics:
+    path = root / f"mu{mu_high}_{mode}"
+    mu = [mu_high, 0.1, mu_high, 0.1]
+    record(path, SCENARIO, mode, clutch, **{"sim.scenario.mu": mu, "sim.scenario.patch_mu_left": [mu_high]})
+    e = metrics_of(path).escape
+    assert e is not None and e.escape_time is not None
+    return e
+
+
+@pytest.mark.parametrize(("mu_high", "ratio"), [(1.6, 1.0), (2.0, 1.2), (2.5, 1.6), (3.0, 1.8), (3.5, 1.8)])
+def test_2b_escapes_sooner_than_mode_1_over_mu_high(tmp_path: Path, mu_high: float, ratio: float) -> None:
+    """t_e(Mode 1) > ratio·t_e(2B); ≥ 1.8 from μ_high = 3.0, where μ_high·F_z·R_w reaches (1 + λ)·T_0."""
+    m1, m2b = escape(tmp_path, mu_high, "1"), escape(tmp_path, mu_high, "2B", "C1")
+    assert m1.escape_time is not None and m2b.escape_time is not None
+    assert m1.escape_time > ratio * m2b.escape_time
+    assert m2b.peak_high_mu_ratio <= m2b.a_uni * 1.25  # no clutch slam: the lock's aggregation, nothing above
