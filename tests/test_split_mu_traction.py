@@ -3,7 +3,8 @@
 The escape advantage must not hang on the calibrated μ_high = 3.2: with a slip limit per driven
 wheel (``allocator.traction``) the locked pair no longer spins up on the falling side of the Magic
 Formula, so 2B escapes sooner than Mode 1 wherever the gripping wheel can carry more than Mode 1
-gives it, and ≥ 1.8× sooner where it carries most of (1 + λ)·T_0.
+gives it, and ≥ 1.8× sooner where it carries most of (1 + λ)·T_0. In auto the same limit holds
+the low-μ wheel while the supervisor decides, so the lock engages onto a wheel that has not spun up.
 """
 
 from __future__ import annotations
@@ -35,3 +36,12 @@ def test_2b_escapes_sooner_than_mode_1_over_mu_high(tmp_path: Path, mu_high: flo
     assert m1.escape_time is not None and m2b.escape_time is not None
     assert m1.escape_time > ratio * m2b.escape_time
     assert m2b.peak_high_mu_ratio <= m2b.a_uni * 1.25  # no clutch slam: the lock's aggregation, nothing above
+
+
+def test_auto_engages_like_forced_2b(tmp_path: Path) -> None:
+    """Shipped split-μ escape in auto: peak (mapped, half-shaft) within 5 % of forced 2B's, escape within 10 %."""
+    auto, forced = escape(tmp_path, 3.2, "auto"), escape(tmp_path, 3.2, "2B", "C1")
+    assert auto.escape_time is not None and forced.escape_time is not None
+    assert auto.escape_time <= 1.10 * forced.escape_time
+    assert auto.peak_high_mu_torque == pytest.approx(forced.peak_high_mu_torque, rel=0.05)
+    assert auto.peak_high_mu_torque_shaft == pytest.approx(forced.peak_high_mu_torque_shaft, rel=0.05)

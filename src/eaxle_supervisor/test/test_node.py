@@ -83,7 +83,8 @@ def test_split_mu_launch_at_100_hz_with_diagnostics(graph: Graph) -> None:
     assert modes[k].active_clutch == Clutch.C1 and modes[k].clutch_state == ClutchState.LOCK
     assert modes[k].reason == "split-mu: lock onto the gripping wheel" and not modes[k].forced
     own = [s for array in diag for s in array.status if s.name == "supervisor"]
-    assert own[0].message.startswith("Mode 1") and any(s.message.startswith("Mode 2B") for s in own)
+    assert own[0].message.startswith("Mode 1" if k > 0 else "Mode 2B")  # detected at the first step or later
+    assert any(s.message.startswith("Mode 2B") for s in own)
 
 
 def test_input_timeout_reaches_safe_within_its_bound(graph: Graph) -> None:

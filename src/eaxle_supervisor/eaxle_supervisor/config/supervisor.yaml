@@ -18,7 +18,8 @@ supervisor:
       slip_spin: 0.2            # 1, a rear wheel spins above this slip ratio ...
       slip_difference: 0.15     # 1, ... and this much above the other rear wheel
       min_request: 50.0         # N·m of T_Σ*, the driver must ask for traction
-      detect_time: 0.03         # s, 3 supervisor steps: the lock engages before the low-μ wheel spins far up
+      detect_time: 0.01         # s, one supervisor step: with the traction control holding the spinning wheel at its
+                                #   slip limit, auto engages within 10 % of forced 2B's escape (0.03 s: +13 %)
       speed_max: 8.0            # m/s (29 km/h), the 2B limit on |v_x| (either direction): an escape aid, not a driving mode
       speed_hysteresis: 1.0     # m/s, 2B engages only below 7 m/s (|v_x|)
       end_mu: 0.6               # 1, the overdriven wheel found grip when it uses more than this
