@@ -36,6 +36,17 @@ T_0 = SHIPPED.t0
 speeds = st.floats(0.0, 1.05 * SHIPPED.motor.speed_max)
 modes = st.sampled_from([Mode.MODE_1, Mode.MODE_2A, Mode.MODE_2B])
 clutches = st.sampled_from([Clutch.C1, Clutch.C2])
+#: (axle, mode, clutch, ω_mL, ω_mR, T_Σ*, ΔT_w*, traction limits): mostly infeasible requests.
+REQUESTS = (
+    axles(),
+    modes,
+    clutches,
+    speeds,
+    speeds,
+    st.floats(-50.0, 2000.0),
+    st.floats(-2000.0, 2000.0),
+    st.tuples(wheel_limits, wheel_limits),
+)
 #: A lock capacity below the LP solver's feasibility tolerance (1e-7), on a λ ≈ 1.07 axle.
 TINY_LOCK = dataclasses.replace(
     SHIPPED,
@@ -106,16 +117,7 @@ def allocate(
 
 
 @settings(max_examples=900)
-@given(
-    axles(),
-    modes,
-    clutches,
-    speeds,
-    speeds,
-    st.floats(-50.0, 2000.0),
-    st.floats(-2000.0, 2000.0),
-    st.tuples(wheel_limits, wheel_limits),
-)
+@given(*REQUESTS)
 @example(TINY_LOCK, Mode.MODE_2B, Clutch.C1, 0.0, 0.0, 0.0, 0.0, NO_LIMIT)  # HiGHS's presolve called this LP infeasible
 @example(SHIPPED, Mode.MODE_2A, Clutch.C1, 500.0, 500.0, 300.0, -300.0, (0.0, math.inf))  # a wheel that may not drive
 def test_allocation_is_the_lexicographic_lp(
@@ -142,16 +144,7 @@ def test_allocation_is_the_lexicographic_lp(
 
 
 @settings(max_examples=300)
-@given(
-    axles(),
-    modes,
-    clutches,
-    speeds,
-    speeds,
-    st.floats(-50.0, 2000.0),
-    st.floats(-2000.0, 2000.0),
-    st.tuples(wheel_limits, wheel_limits),
-)
+@given(*REQUESTS)
 def test_traction_only_inside_the_envelope(
     axle: AxleParams,
     mode: Mode,
