@@ -1,28 +1,32 @@
 """The closed loop as ROS 2 processes in real time: does the controller answer every 1 kHz plant step?
 
 Where ROS 2 Jazzy is installed (``/opt/ros/jazzy`` or ``$EAXLE_ROS_SETUP``) this starts, inside a
-loopback-only network namespace, ``ros2 bag record`` and the nodes in a process *layout* (today's:
-``sim``, ``supervisor``, ``allocator`` and ``bridge`` each as its own ``ros2 run``), with the plant
-paced to the wall clock and not waiting for answers (``clock.rate 1``, no lockstep). Elsewhere it
-prints one ``skip`` line with the reason and exits 0.
+loopback-only network namespace, ``ros2 bag record`` and the loop in a process *layout*
+(:data:`eaxle_bringup.rosgraph.LAYOUTS`: ``nodes``, ``sim``, ``supervisor``, ``allocator`` and
+``bridge`` each its own ``ros2 run``; ``controller``, ``sim`` and one ``ros2 run eaxle_bringup
+controller`` hosting the other three), with the plant paced to the wall clock and waiting for each
+answer only until the next step's deadline (``clock.rate 1``, lockstep with deadlines: what
+``eaxle graph --ros --realtime`` and ``realtime:=true`` run). Elsewhere it prints one ``skip``
+line with the reason and exits 0.
 
 What it measures, from the bag: the recorder runs on the wall clock, so each message's MCAP
 ``log_time`` is when the recorder received it and ``publish_time`` is the publisher's DDS source
 timestamp (rosbag2 writes both). For plant step k (AxleState stamped k):
 
 * latency: the recorder's receipt of the AxleCommand stamped k minus the plant's publish of
-  AxleState k (a third subscriber's view of "command received"; the plant's own executor adds its
-  wake-up on top), p50/p99/max;
-* answered in the step: that AxleCommand was received before the plant published step k + 1
-  (the plant's next step used the answer); a deadline miss otherwise, per 10^4 steps;
-* the bag's completeness: steps the plant took (stamps 1 ms … t_end) missing from the bag;
+  AxleState k (a third subscriber's view of "command received"), p50/p99/max;
+* answered in the step: that AxleCommand was received before the plant published step k + 1; a
+  deadline miss otherwise, per 10^4 steps. The plant's own count (the steps it took without the
+  answer, from its log) is printed beside it (``…_plant_went_ahead``);
+* messages lost: every process logs what it published per topic when it ends; each count is held
+  to the bag's (``…_lost``: published, not in the bag), and plant steps missing from the bag;
 * the plant's own pace: simulated over wall time, and its step intervals;
 * CPU of each process (its process tree) in % of one core while the plant steps, and per plant step;
 * Scenario I (Mode 2B, C1) escape time against the same run embedded.
 
-The machine's load average is printed first and last: on a shared machine it decides the figures.
-Runs: Scenario I ``--runs`` times (the escape time) and ``straight_gentle`` (10 s, 10^4 steps, for
-the statistics). Add a process layout to ``LAYOUTS`` to compare it (``--layout NAME``).
+The machine's load averages are printed first, before each run and last: on a shared machine they
+decide the figures. Runs: Scenario I ``--runs`` times (the escape time) and ``straight_gentle``
+(10 s, 10^4 steps, for the statistics), per layout (``--layout NAME``, default all).
 """
 
 from __future__ import annotations
@@ -30,13 +34,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
+import re
 import shlex
 import struct
 import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -57,11 +61,8 @@ ESCAPE: Run = ("scenario1_split_mu", "2B", "C1")
 LONG: Run = ("straight_gentle", "auto", None)
 SAMPLE = 0.1  # s between CPU samples
 
-#: A process layout: the processes to start, in order (the plant last), from the run's prepared files.
-Layout = Callable[[rosgraph.Prepared], list[tuple[str, list[str]]]]
-LAYOUTS: dict[str, Layout] = {
-    "4proc": lambda p: [(name, p.ros_run(name)) for name in p.nodes],
-}
+PUBLISHED = re.compile(r"\]: published (.*)$")
+WENT_AHEAD = re.compile(r"(\d+) steps; went ahead without an answer [^:]*: (.*)$")
 
 
 def unavailable() -> str | None:
@@ -86,6 +87,8 @@ class RunFigures:
     step_us: np.ndarray  # plant publish intervals
     cpu: dict[str, float]  # % of one core while the plant stepped
     bag: Path
+    lost: dict[str, int] = dataclasses.field(default_factory=dict)  # per topic: published, not in the bag
+    went_ahead: int = 0  # the plant's count: steps taken without the AxleCommand of the step before
 
 
 def stamp_of(data: bytes) -> int:
@@ -106,6 +109,32 @@ def read_timing(bag: Path) -> tuple[dict[int, int], dict[int, int]]:
             else:
                 received.setdefault(stamp_of(msg.data), msg.log_time)
     return published, received
+
+
+def bag_counts(bag: Path) -> dict[str, int]:
+    """Messages per topic in the bag (its MCAP summary)."""
+    (mcap_file,) = bag.glob("*.mcap")
+    with mcap_file.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and summary.statistics is not None
+    counts = summary.statistics.channel_message_counts
+    return {ch.topic: counts.get(cid, 0) for cid, ch in summary.channels.items()}
+
+
+def published(logs: list[Path]) -> tuple[dict[str, int], int]:
+    """(per-topic publish counts every process logged at its end, the plant's steps without an answer)."""
+    counts: dict[str, int] = {}
+    went_ahead = 0
+    for log in logs:
+        for line in log.read_text(errors="replace").splitlines():
+            if (m := PUBLISHED.search(line)) is not None:
+                for item in m.group(1).split(";")[0].split(", "):
+                    topic, _, n = item.partition("=")
+                    if n.isdigit():
+                        counts[topic] = counts.get(topic, 0) + int(n)
+            elif (m := WENT_AHEAD.search(line)) is not None:
+                went_ahead = int(dict(item.rsplit(" ", 1) for item in m.group(2).split(", ")).get(AXLE_CMD.name, 0))
+    return counts, went_ahead
 
 
 def measure(bag: Path, cpu: dict[str, float]) -> RunFigures:
@@ -157,26 +186,35 @@ class CpuMeter:
         return out
 
 
-def ros_run(layout: str, scenario: str, mode: str, clutch: str | None, out: Path, timeout: float = 300.0) -> RunFigures:
-    """One real-time run of ``scenario`` in ``layout``, recorded on the wall clock, then measured."""
+def loads() -> str:
+    return "/".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def ros_run(
+    layout: str, scenario: str, mode: str, clutch: str | None, out: Path, fifo: int = 0, timeout: float = 300.0
+) -> RunFigures:
+    """One real-time run of ``scenario`` in ``layout``, recorded on the wall clock, then measured.
+
+    ``fifo`` > 0: every process runs ``SCHED_FIFO`` at that priority (``chrt -f``), as a real-time
+    Linux deployment would run it, so that other load on the machine does not delay its wake-ups.
+    """
+    print(f"# {layout} {scenario}: load average {loads()} (1/5/15 min)", file=sys.stderr, flush=True)
     cfg = RunConfig(scenario=scenarios.resolve(scenario), mode=mode, clutch=clutch)
-    prepared = rosgraph.prepare(cfg, out, realtime=True, record_sim_time=False)
+    prepared = rosgraph.prepare(cfg, out, realtime=True, record_sim_time=False, layout=layout)
     bag = out / "bag"
     record = prepared.record(bag, sim_time=False)  # log_time: the wall-clock receipt
     procs: dict[str, subprocess.Popen[bytes]] = {}
     meter = CpuMeter()
 
     def start(name: str, argv: list[str]) -> None:
+        argv = ["chrt", "-f", str(fifo), *argv] if fifo else argv
         with (out / f"{name}.log").open("wb") as log:
             procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         meter.add(name, procs[name].pid)
 
     start("record", record)
-    deadline = time.monotonic() + 60.0
-    while b"Recording..." not in (out / "record.log").read_bytes() and time.monotonic() < deadline:
-        time.sleep(0.1)
-    for name, argv in LAYOUTS[layout](prepared):
-        start(name, argv)
+    for name in prepared.nodes:
+        start(name, prepared.ros_run(name))
     end = time.monotonic() + timeout
     try:
         while procs["sim"].poll() is None and time.monotonic() < end:
@@ -191,6 +229,9 @@ def ros_run(layout: str, scenario: str, mode: str, clutch: str | None, out: Path
     # CPU over the middle of the stepping (the plant stepped figures.steps ms, at most real time)
     stepping = figures.steps / 1000.0
     figures.cpu = meter.percent(t_end - 0.9 * stepping, t_end - 0.1 * stepping)
+    counts, figures.went_ahead = published([out / f"{name}.log" for name in prepared.nodes])
+    in_bag = bag_counts(bag)
+    figures.lost = {topic: n - in_bag.get(topic, 0) for topic, n in counts.items() if topic in prepared.topics}
     return figures
 
 
@@ -205,9 +246,12 @@ def embedded_escape(out: Path) -> float:
 
 
 def escape_time(bag: Path) -> float:
+    """The run's Scenario I escape time; NaN when the vehicle did not escape (a run that fell back to safe)."""
     ev = evaluate_runs([bag])
     metrics = ev.results[0].metrics
-    assert metrics is not None and metrics.escape is not None and metrics.escape.escape_time is not None, ev.errors
+    assert metrics is not None, ev.errors
+    if metrics.escape is None or metrics.escape.escape_time is None:
+        return float("nan")
     return float(metrics.escape.escape_time)
 
 
@@ -232,7 +276,11 @@ def report(layout: str, runs: list[RunFigures], escapes: list[float], reference:
     figure(f"{p}_plant_rtf", sum(len(r.step_us) for r in runs) * 1e-3 / wall, "x_real_time")
     figure(f"{p}_plant_step_p50", float(np.percentile(intervals, 50)), "us")
     figure(f"{p}_plant_step_p99", float(np.percentile(intervals, 99)), "us")
+    figure(f"{p}_plant_went_ahead", 1e4 * sum(r.went_ahead for r in runs) / steps, "per_1e4_steps")
     figure(f"{p}_bag_missing_axle_state", sum(r.missing for r in runs), "messages")
+    figure(f"{p}_lost", sum(n for r in runs for n in r.lost.values()), "messages")
+    for topic in sorted({t for r in runs for t in r.lost}):
+        figure(f"{p}_lost_{topic.strip('/').replace('/', '_')}", sum(r.lost.get(topic, 0) for r in runs), "messages")
     long = runs[-1]
     steps_per_s = len(long.step_us) / (float(long.step_us.sum()) / 1e6)  # the plant's achieved rate
     for name, pct in sorted(long.cpu.items()):
@@ -240,7 +288,9 @@ def report(layout: str, runs: list[RunFigures], escapes: list[float], reference:
         figure(f"{p}_cpu_per_step_{name}", pct / 100.0 / steps_per_s * 1e6, "us")  # less load-dependent
     for i, t in enumerate(escapes):
         figure(f"{p}_escape_s1_run{i + 1}", t, "s")
-    mean = float(np.mean(escapes))
+    escaped = [t for t in escapes if not np.isnan(t)]
+    figure(f"{p}_escaped_runs", len(escaped), "runs")
+    mean = float(np.mean(escaped)) if escaped else float("nan")
     figure(f"{p}_escape_s1", mean, "s")
     figure(f"{p}_escape_vs_embedded", 100.0 * (mean / reference - 1.0), "%")
 
@@ -249,31 +299,36 @@ def inside(args: argparse.Namespace) -> int:
     """In the namespace, with ROS sourced: run and report every asked-for layout."""
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="bench-ros-"))
     figure("machine_load_1min_start", os.getloadavg()[0], "runnable")  # a shared machine skews every figure
+    figure("machine_load_5min_start", os.getloadavg()[1], "runnable")
     reference = embedded_escape(out / "embedded")
     figure("embedded_escape_s1", reference, "s")
     for layout in args.layout:
         runs, escapes = [], []
         for i in range(args.runs):
             scenario, mode, clutch = ESCAPE
-            r = ros_run(layout, scenario, mode, clutch, out / layout / f"s1_{i + 1}")
+            r = ros_run(layout, scenario, mode, clutch, out / layout / f"s1_{i + 1}", args.fifo)
             runs.append(r)
             escapes.append(escape_time(r.bag))
         scenario, mode, clutch = LONG
-        runs.append(ros_run(layout, scenario, mode, clutch, out / layout / "long"))
-        report(layout, runs, escapes, reference)
+        runs.append(ros_run(layout, scenario, mode, clutch, out / layout / "long", args.fifo))
+        report(layout + ("_fifo" if args.fifo else ""), runs, escapes, reference)
+        figure(f"machine_load_1min_after_{layout}", os.getloadavg()[0], "runnable")
     figure("machine_load_1min_end", os.getloadavg()[0], "runnable")
+    figure("machine_load_5min_end", os.getloadavg()[1], "runnable")
     print(f"bench_ros_realtime: runs in {out}", file=sys.stderr)
     return 0
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--layout", action="append", choices=sorted(LAYOUTS), help="process layout (default: all)")
+    parser.add_argument("--layout", action="append", choices=rosgraph.LAYOUTS, help="process layout (default: all)")
     parser.add_argument("--runs", type=int, default=3, help="Scenario I runs per layout (escape time)")
     parser.add_argument("--out", help="keep the runs here (default: a temporary folder)")
+    parser.add_argument("--fifo", type=int, default=0, metavar="PRIO",
+                        help="run every ROS process SCHED_FIFO at PRIO (chrt -f; default 0: the normal scheduler)")
     parser.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
-    args.layout = args.layout or sorted(LAYOUTS)
+    args.layout = args.layout or list(rosgraph.LAYOUTS)
     if args.inside:
         return inside(args)
     reason = unavailable()
@@ -285,6 +340,7 @@ def main() -> int:
         print(f"skip bench_ros_realtime: scripts/ros_build.sh failed: {build_ws.stderr.strip()[-500:]}")
         return 0
     argv = [sys.executable, str(Path(__file__).resolve()), "--inside", "--runs", str(args.runs)]
+    argv += ["--fifo", str(args.fifo)]
     argv += [arg for layout in args.layout for arg in ("--layout", layout)]
     argv += ["--out", args.out] if args.out else []
     script = (

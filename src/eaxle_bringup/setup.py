@@ -35,5 +35,7 @@ setup(
     description="Parameter files, graph runner and the eaxle CLI",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": ["eaxle = eaxle_bringup.cli:main"]},
+    entry_points={
+        "console_scripts": ["eaxle = eaxle_bringup.cli:main", "controller = eaxle_bringup.rosentry:controller"]
+    },
 )

@@ -34,8 +34,8 @@ setup(
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
-            "bridge = eaxle_can.bridge_node:main",
-            "ecu = eaxle_can.ecu_node:main",
+            "bridge = eaxle_can.rosentry:bridge",
+            "ecu = eaxle_can.rosentry:ecu",
         ]
     },
 )

@@ -28,5 +28,5 @@ setup(
     description="Plant of the eaxle graph",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": ["sim = eaxle_plant.sim_node:main"]},
+    entry_points={"console_scripts": ["sim = eaxle_plant.rosentry:sim"]},
 )

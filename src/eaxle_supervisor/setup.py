@@ -22,5 +22,5 @@ setup(
     description="Supervisory mode logic of the eaxle axle",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": ["supervisor = eaxle_supervisor.supervisor_node:main"]},
+    entry_points={"console_scripts": ["supervisor = eaxle_supervisor.rosentry:supervisor"]},
 )

@@ -22,5 +22,5 @@ setup(
     description="Torque vectoring of the eaxle axle",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": ["allocator = eaxle_tv.allocator_node:main"]},
+    entry_points={"console_scripts": ["allocator = eaxle_tv.rosentry:allocator"]},
 )

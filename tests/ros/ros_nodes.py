@@ -64,6 +64,6 @@ class Answer:
 
 
 if __name__ == "__main__":
-    from eaxle_runtime.ros_host import main
+    from eaxle_runtime.rosmain import run_node
 
-    sys.exit(main(Tick, clock_source=True) if sys.argv[1] == "tick" else main(Answer))
+    sys.exit(run_node("__main__:Tick", clock_source=True) if sys.argv[1] == "tick" else run_node("__main__:Answer"))

@@ -49,6 +49,9 @@ def add_parser(sub: Any) -> None:
         action="store_true",
         help="as for eaxle run; ROS: the bridge and the ECU emulator meet on python-can udp_multicast",
     )
+    p.add_argument("--layout", choices=rosgraph.LAYOUTS, default="nodes",
+                   help="ROS: nodes, every node its own process (default); controller, the supervisor, allocator and "
+                        "bridge in one `ros2 run eaxle_bringup controller` process beside the plant")  # fmt: skip
     p.add_argument("--out", type=Path, default=Path("out/ros"), help="where --ros puts the bag, logs, params")
     p.add_argument("--mode", default="auto", choices=MODES, help="as for eaxle run")
     p.add_argument("--clutch", choices=("C1", "C2"), help="as for eaxle run")
@@ -70,7 +73,9 @@ def run(args: argparse.Namespace) -> int:
         via_can=args.via_can,
     )
     if args.prepare is not None:
-        prepared = rosgraph.prepare(cfg, args.prepare, realtime=args.realtime, record=not args.no_record)
+        prepared = rosgraph.prepare(
+            cfg, args.prepare, realtime=args.realtime, record=not args.no_record, layout=args.layout
+        )
         launch = args.prepare / "launch.yaml"
         launch.write_text(yaml.safe_dump(prepared.launch_info(), sort_keys=False))
         print(launch)
@@ -80,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
         with graph:
             print(wiring(graph))
         return 0
-    result = rosgraph.run(cfg, args.out, timeout=args.timeout, realtime=args.realtime)
+    result = rosgraph.run(cfg, args.out, timeout=args.timeout, realtime=args.realtime, layout=args.layout)
     for name, code in result.returncodes.items():
         print(f"{name:<11} exit {code:>4}   log {result.logs[name]}", file=sys.stderr)
     if not (result.bag / "metadata.yaml").exists():

@@ -1,16 +1,21 @@
 """The closed loop as separate ROS 2 processes, launch-free, and what the launch files start.
 
-Each node starts with ``ros2 run <package> <executable>`` and the run's parameters in one ROS 2
+Each process starts with ``ros2 run <package> <executable>`` and the run's parameters in one ROS 2
 parameter file; ``ros2 bag record -s mcap --use-sim-time`` records the same topics as the embedded
 run, with the same run information in the bag's custom_data. :func:`prepare` writes those files
 (``eaxle graph --prepare DIR``, which ``closed_loop.launch.py`` calls), :func:`run` starts them.
+Two process layouts (:data:`LAYOUTS`): ``nodes``, every node its own process, and ``controller``,
+the supervisor, the allocator and the bridge in one ``ros2 run eaxle_bringup controller`` process
+(:mod:`eaxle_runtime.ros_container`), next to the plant.
 
 The plant is the clock source. By default it steps in lockstep with the allocator's AxleCommand
-answers (``clock.lockstep``), so the run follows the embedded run's schedule; with ``realtime`` it
-steps at the wall clock's pace without waiting for answers, as a real controller would see it.
-Either way it waits for every other process to subscribe to ``/clock`` before its first step.
-When the plant ends the scenario, the others get SIGINT, the recorder last, and the bag is checked
-like an embedded one.
+answers (``clock.lockstep``), as fast as they come, so the run follows the embedded run's schedule;
+with ``realtime`` it steps at the wall clock's pace and waits for each answer only until the next
+step's deadline, as a real controller would see it (it counts the steps that went ahead without).
+Either way it first waits until each of its topics, and each topic the recorder records, has its
+subscribers (``clock.subscribers``: the processes that subscribe, and the recorder). When the plant
+ends the scenario, the others get SIGINT, the recorder last, and the bag is checked like an
+embedded one.
 
 Needs a sourced ROS 2 Jazzy environment with the workspace built (``scripts/ros_build.sh``).
 """
@@ -28,8 +33,10 @@ from typing import Any
 import yaml
 
 from eaxle_bringup.closedloop import RunConfig, build, run_information
+from eaxle_bringup.rosentry import CONTROLLER
 from eaxle_params import paramfile
-from eaxle_runtime.interface import AXLE_CMD, ECU_AXLE_CMD, MODE
+from eaxle_runtime.graph import Graph
+from eaxle_runtime.interface import AXLE_CMD, CLOCK, ECU_AXLE_CMD, MODE
 
 #: (package, executable) of each node class name, as ``ros2 run`` finds them.
 EXECUTABLES = {
@@ -38,7 +45,10 @@ EXECUTABLES = {
     "allocator": ("eaxle_tv", "allocator"),
     "bridge": ("eaxle_can", "bridge"),
     "ecu": ("eaxle_can", "ecu"),
+    "controller": ("eaxle_bringup", "controller"),
 }
+#: the process layouts: every node its own process, or the controller nodes in one process
+LAYOUTS = ("nodes", "controller")
 #: the CAN bus between the bridge and ECU processes of a --via-can ROS run (python-can udp_multicast;
 #: keep it inside a loopback-only network namespace)
 UDP_GROUP = "239.74.163.2"
@@ -87,7 +97,9 @@ class Prepared:
 
     def _node_info(self, name: str) -> dict[str, Any]:
         pkg, exe = EXECUTABLES[name]
-        return {"name": name, "package": pkg, "executable": exe, "remaps": list(self.remaps.get(name, ()))}
+        # the controller's nodes keep their own names (a launch `name` would rename every one of them)
+        return {"name": None if name == "controller" else name, "package": pkg, "executable": exe,
+                "remaps": list(self.remaps.get(name, ()))}  # fmt: skip
 
     def launch_info(self) -> dict[str, Any]:
         """What ``closed_loop.launch.py`` reads (``launch.yaml``)."""
@@ -100,35 +112,60 @@ class Prepared:
         }
 
 
-#: s the plant waits, once every /clock subscriber is there, before its first step: ros2 bag record
-#: subscribes to a topic only after discovering its publisher, which on a loaded machine takes
-#: seconds after the plant's publishers appear (the plant cannot see which subscriber is the recorder)
-RECORDER_START_DELAY = 4.0
+def processes(names: tuple[str, ...], layout: str) -> dict[str, str]:
+    """The process of each node of the run in ``layout`` (the controller's nodes share one)."""
+    if layout not in LAYOUTS:
+        raise ValueError(f"layout {layout!r}: one of {', '.join(LAYOUTS)}")
+    return {n: "controller" if layout == "controller" and n in CONTROLLER else n for n in names}
 
 
-def clock_values(lockstep_topics: list[str], subscribers: int, realtime: bool, record: bool) -> dict[str, Any]:
-    """The plant's clock-source parameters: lockstep as fast as answers come, or real time unlocked."""
-    values: dict[str, Any] = {
-        "clock.lockstep": not realtime,
+def subscriber_counts(graph: Graph, proc: dict[str, str], recorded: set[str], record_sim_time: bool) -> dict[str, int]:
+    """The ROS subscriptions each topic will have: one per subscribing process, and the recorder's.
+
+    A separate node subscribes for itself, the controller process once per topic that none of its
+    nodes publishes (it delivers its own nodes' messages in-process); the nodes that run on
+    ``use_sim_time`` (every separate one but the plant) and a recorder on simulated time read
+    ``/clock``.
+    """
+    counts: dict[str, int] = {}
+    for name, top in graph.topics.items():
+        publishing = {proc[n] for n in top.publishers if n in proc}
+        readers = {proc[n] for n, _ in top.subscribers if n in proc}
+        readers -= {"controller"} & publishing
+        counts[name] = len(readers) + int(name in recorded)
+    separate = [p for p in set(proc.values()) if p not in ("sim", "controller")]
+    counts[CLOCK.name] = len(separate) + int(record_sim_time and bool(recorded))
+    return {name: n for name, n in counts.items() if n}
+
+
+def clock_values(lockstep_topics: list[str], subscribers: dict[str, int], realtime: bool) -> dict[str, Any]:
+    """The plant's clock-source parameters: lockstep as fast as answers come, or in real time with deadlines."""
+    return {
+        "clock.lockstep": True,
         "clock.rate": 1.0 if realtime else 0.0,
-        "clock.wait_for_subscribers": subscribers,
+        "clock.wait_for_subscribers": subscribers.get(CLOCK.name, 0),
+        "clock.subscribers": [f"{topic}={n}" for topic, n in sorted(subscribers.items()) if topic != CLOCK.name],
         "clock.lockstep_topics": lockstep_topics,
     }
-    if record:
-        values["clock.start_delay"] = RECORDER_START_DELAY
-    return values
 
 
 def prepare(
-    cfg: RunConfig, out: Path, realtime: bool = False, record: bool = True, record_sim_time: bool = True
+    cfg: RunConfig,
+    out: Path,
+    realtime: bool = False,
+    record: bool = True,
+    record_sim_time: bool = True,
+    layout: str = "nodes",
 ) -> Prepared:
     """Write ``out/params.yaml`` (every node) and ``out/record_qos.yaml``; say what to start.
 
-    ``record``: a recorder will run (the plant gives it time to subscribe); ``record_sim_time``: it
-    runs on ``/clock`` (``--use-sim-time``), so the plant waits for its subscription there too.
+    ``record``: a recorder will run (the plant waits for its subscriptions); ``record_sim_time``:
+    it runs on ``/clock`` (``--use-sim-time``), so the plant waits for its subscription there too.
+    ``layout``: one of :data:`LAYOUTS`.
 
-    The embedded graph of the same run gives the topics to record, the run information and the
-    supervisor's period (a lockstep plant waits for its ModeState at every one).
+    The embedded graph of the same run gives the topics to record, the run information, who
+    subscribes to what and the supervisor's period (a lockstep plant waits for its ModeState at
+    every one).
     """
     out.mkdir(parents=True, exist_ok=True)
     graph, _ = build(dataclasses.replace(cfg, record=None))
@@ -137,6 +174,8 @@ def prepare(
         info = run_information(graph, cfg)
         mode_period = 1.0 / float(graph.hosts["supervisor"].parameter_values["rate_hz"])
         names = tuple(graph.hosts)
+        proc = processes(names, layout)
+        subscribers = subscriber_counts(graph, proc, set(topics) if record else set(), record_sim_time)
     files = [cfg.scenario, *cfg.param_files]
     overrides = cfg.all_overrides()
     if cfg.via_can:  # processes share no in-process bus: the bridge and the ECUs meet on udp_multicast
@@ -149,21 +188,20 @@ def prepare(
         given = paramfile.for_node(name, files).values
         given.update({k[len(name) + 1 :]: v for k, v in overrides.items() if k.startswith(name + ".")})
         values[name] = given
-    others = [n for n in names if n != "sim"]
     lockstep_topics = [AXLE_CMD.name, f"{MODE.name}@{mode_period:g}"]
-    subscribers = len(others) + int(record and record_sim_time)
-    values["sim"].update(clock_values(lockstep_topics, subscribers, realtime, record))
+    values["sim"].update(clock_values(lockstep_topics, subscribers, realtime))
     params = out / "params.yaml"
     params.write_text(paramfile.dump(values))
     qos = out / "record_qos.yaml"  # the recorder keeps everything it was sent until it is written
     qos.write_text(yaml.safe_dump({t: {"history": "keep_all", "reliability": "reliable"} for t in topics}))
     remaps: dict[str, tuple[str, ...]] = {"sim": (VIA_CAN_REMAP,)} if cfg.via_can else {}
-    return Prepared(params, qos, (*others, "sim"), remaps, topics, info)
+    started = tuple(dict.fromkeys(p for p in proc.values() if p != "sim"))
+    return Prepared(params, qos, (*started, "sim"), remaps, topics, info)
 
 
-def run(cfg: RunConfig, out: Path, timeout: float = 600.0, realtime: bool = False) -> RosRun:
-    """Start the nodes and the recorder, wait for the plant to end the scenario, stop the rest."""
-    prepared = prepare(cfg, out, realtime=realtime)
+def run(cfg: RunConfig, out: Path, timeout: float = 600.0, realtime: bool = False, layout: str = "nodes") -> RosRun:
+    """Start the processes and the recorder, wait for the plant to end the scenario, stop the rest."""
+    prepared = prepare(cfg, out, realtime=realtime, layout=layout)
     bag = out / "bag"
     env = dict(os.environ)
     procs: dict[str, subprocess.Popen[bytes]] = {}
@@ -174,16 +212,21 @@ def run(cfg: RunConfig, out: Path, timeout: float = 600.0, realtime: bool = Fals
         with logs[name].open("wb") as log:
             procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
 
-    start("record", prepared.record(bag))
-    for name in prepared.nodes:
-        start(name, prepared.ros_run(name))
-    deadline = time.monotonic() + timeout
     try:
+        start("record", prepared.record(bag))
+        for name in prepared.nodes:
+            start(name, prepared.ros_run(name))
+        deadline = time.monotonic() + timeout
         while procs["sim"].poll() is None and time.monotonic() < deadline:
             time.sleep(0.1)
     finally:
-        for name in ("sim", *prepared.nodes[:-1], "record"):
-            stop(procs[name])
+        # a signal now (Ctrl-C again, SIGTERM) waits until every process is stopped, the bag finalized
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+        try:
+            for name in [n for n in ("sim", *prepared.nodes[:-1], "record") if n in procs]:
+                stop(procs[name])
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
     return RosRun(bag=bag, returncodes={n: p.returncode for n, p in procs.items()}, logs=logs)
 
 

@@ -1,14 +1,16 @@
 """The closed loop as ROS 2 processes: plant, supervisor, allocator, CAN bridge, and a recorder.
 
     ros2 launch eaxle_bringup closed_loop.launch.py scenario:=scenario1_split_mu mode:=2B clutch:=C1 \\
-        record:=out/s1_launch [via_can:=true] [realtime:=true] [params_file:=FILE]
+        record:=out/s1_launch [via_can:=true] [realtime:=true] [layout:=controller] [params_file:=FILE]
 
 The run's files are what ``eaxle graph SCENARIO --prepare DIR`` writes (every node's parameters in
 one ROS 2 parameter file, the recorder's topics, QoS and run information), so a launched run
 records the same bag as ``eaxle graph --ros`` and ``eaxle analyze`` reads it. The plant ``sim`` is
 the clock source; by default it steps in lockstep with the controllers' answers, as fast as they
-come (the embedded run's schedule); ``realtime:=true`` steps at the wall clock's pace without
-waiting. The launch ends by itself when the plant ends the scenario (the others get SIGINT a second
+come (the embedded run's schedule); ``realtime:=true`` steps at the wall clock's pace, waiting for
+each answer only until the next step's deadline. ``layout:=controller`` runs the supervisor, the
+allocator and the bridge in one ``controller`` process (in-process messages between them). The
+launch ends by itself when the plant ends the scenario (the others get SIGINT a second
 later, so what is still in flight reaches the bag); Ctrl-C stops everything with the bag finalized.
 """
 
@@ -53,6 +55,9 @@ def arguments() -> list[DeclareLaunchArgument]:
         DeclareLaunchArgument("realtime", default_value="false", choices=["true", "false"],
                               description="true: the plant steps in real time without waiting for answers; "
                                           "false: lockstep with the controllers, as fast as they answer"),
+        DeclareLaunchArgument("layout", default_value="nodes", choices=["nodes", "controller"],
+                              description="nodes: every node its own process; controller: supervisor, allocator "
+                                          "and bridge in one process (ros2 run eaxle_bringup controller)"),
         DeclareLaunchArgument("params_file", default_value="",
                               description="an extra ROS 2 parameter file for every node (later values win)"),
     ]  # fmt: skip
@@ -61,9 +66,10 @@ def arguments() -> list[DeclareLaunchArgument]:
 def prepare(context: LaunchContext) -> dict:
     """Run ``eaxle graph --prepare`` for the launch arguments; return its launch.yaml."""
     arg = {name: LaunchConfiguration(name).perform(context) for name in
-           ("scenario", "mode", "clutch", "via_can", "realtime", "params_file", "record")}  # fmt: skip
+           ("scenario", "mode", "clutch", "via_can", "realtime", "params_file", "record", "layout")}  # fmt: skip
     work = Path(tempfile.mkdtemp(prefix="eaxle-launch-"))
-    argv = [eaxle_command(), "graph", arg["scenario"], "--prepare", str(work), "--mode", arg["mode"]]
+    argv = [eaxle_command(), "graph", arg["scenario"], "--prepare", str(work), "--mode", arg["mode"],
+            "--layout", arg["layout"]]  # fmt: skip
     if arg["clutch"]:
         argv += ["--clutch", arg["clutch"]]
     if arg["params_file"]:

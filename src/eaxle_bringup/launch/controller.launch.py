@@ -1,13 +1,15 @@
 """The controller nodes only — supervisor, allocator, CAN bridge — for HIL against a real or vcan bus.
 
     ros2 launch eaxle_bringup controller.launch.py interface:=socketcan channel:=vcan0 \\
-        [mode:=2B clutch:=C1] [use_sim_time:=false] [params_file:=FILE]
+        [mode:=2B clutch:=C1] [use_sim_time:=false] [layout:=controller] [params_file:=FILE]
 
 The bridge sends the allocator's setpoints on the given python-can interface and channel and reads
 the inverters' and the clutch actuator's feedback from it. The nodes' defaults come from their own
 parameter files; ``params_file`` adds one for every node. With ``use_sim_time:=true`` they follow a
 ``/clock`` (``ros2 run eaxle_plant sim`` with the ECU emulator ``ros2 run eaxle_can ecu`` on the same
-bus); against hardware keep the default, the wall clock.
+bus); against hardware keep the default, the wall clock. ``layout:=controller`` runs the three in
+one process (``ros2 run eaxle_bringup controller --clock ros``: in-process messages between them,
+timers on the same clock).
 """
 
 from __future__ import annotations
@@ -35,6 +37,8 @@ def arguments() -> list[DeclareLaunchArgument]:
                               description="the clutch of a forced 2A/2B"),
         DeclareLaunchArgument("use_sim_time", default_value="false", choices=["true", "false"],
                               description="follow /clock (a simulated plant) instead of the wall clock"),
+        DeclareLaunchArgument("layout", default_value="nodes", choices=["nodes", "controller"],
+                              description="nodes: one process per node; controller: the three in one process"),
         DeclareLaunchArgument("params_file", default_value="",
                               description="an extra ROS 2 parameter file for every node"),
     ]  # fmt: skip
@@ -51,6 +55,11 @@ def launch_setup(context: LaunchContext) -> list[Node]:
     if arg("clutch"):
         supervisor["forced_clutch"] = ParameterValue(arg("clutch"), value_type=str)
     bridge = {"interface": arg("interface"), "channel": arg("channel"), "bitrate": int(arg("bitrate"))}
+    if arg("layout") == "controller":  # no `name`: it would rename every node of the process
+        return [
+            Node(package="eaxle_bringup", executable="controller", arguments=["--clock", "ros"],
+                 parameters=[*files, supervisor, bridge], ros_arguments=clock, output="screen"),
+        ]  # fmt: skip
     return [
         Node(package="eaxle_supervisor", executable="supervisor", name="supervisor",
              parameters=[*files, supervisor], ros_arguments=clock, output="screen"),

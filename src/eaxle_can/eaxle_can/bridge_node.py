@@ -242,10 +242,3 @@ def not_measured() -> dict[str, Any]:
         for f in dataclasses.fields(AxleState)
         if f.name != "header"
     }
-
-
-def main() -> int:
-    """``ros2 run eaxle_can bridge``."""
-    from eaxle_runtime.ros_host import main as ros_main
-
-    return ros_main(BridgeNode)

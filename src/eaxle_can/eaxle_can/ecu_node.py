@@ -95,10 +95,3 @@ class EcuNode:
     def close(self) -> None:
         """Shut the bus down."""
         self.port.close()
-
-
-def main() -> int:
-    """``ros2 run eaxle_can ecu``."""
-    from eaxle_runtime.ros_host import main as ros_main
-
-    return ros_main(EcuNode)

@@ -83,10 +83,3 @@ class SimNode:
 
     def close(self) -> None:
         """Nothing to release."""
-
-
-def main() -> int:
-    """``ros2 run eaxle_plant sim``: this node under the rclpy host, publishing ``/clock``."""
-    from eaxle_runtime.ros_host import main as ros_main
-
-    return ros_main(SimNode, clock_source=True)

@@ -26,9 +26,12 @@ class ClockSourceParams:
     wait_for_subscribers: int = spec(
         "1", "/clock subscribers to wait for before the first step (and, if > 0, one per publisher)", 0, 100
     )
+    subscribers: tuple[str, ...] = spec(
+        "", "'topic=N': wait before the first step until the topic has N subscribers (the recorder included)"
+    )
     start_timeout: float = spec("s", "wall time to wait for subscribers and answerers at start", 0.0, 600.0)
     start_delay: float = spec(
-        "s", "wall time to wait once they are there (late subscriptions, e.g. a recorder, still match)", 0.0, 60.0
+        "s", "wall time to wait once they are there (other processes' publishers still matching them)", 0.0, 60.0
     )
 
 
@@ -49,3 +52,15 @@ def lockstep_entry(item: str) -> tuple[str, str, float]:
             f"clock.lockstep_topics entry {item!r}: write 'topic', 'topic=pkg/msg/Type' or either with '@period_s' "
             f"({exc})"
         ) from None
+
+
+def subscriber_entry(item: str) -> tuple[str, int]:
+    """(topic, subscriber count) of a ``subscribers`` entry ``topic=N``."""
+    name, eq, count = item.partition("=")
+    try:
+        n = int(count)
+        if not name.startswith("/") or not eq or n < 0:
+            raise ValueError(item)
+    except ValueError:
+        raise ParameterError(f"clock.subscribers entry {item!r}: write '/topic=N' with N ≥ 0 subscribers") from None
+    return name, n

@@ -109,7 +109,7 @@ class _Publisher:
     __slots__ = ("msg_type", "publish")
 
     def __init__(self, graph: Graph, topic: Topic) -> None:
-        self.msg_type = topic.msg_type
+        self.msg_type = graph.backend.of(topic.msg_type)
         self.publish = graph._publisher(topic)
 
 

@@ -252,6 +252,10 @@ class HostBase(abc.ABC):
         """The value of parameter ``full`` given its resolved value (None: none); the embedded host keeps it."""
         return resolved
 
+    def declared(self) -> set[str]:
+        """Every parameter the node declared so far."""
+        return set(self._consumed)
+
     def unconsumed(self) -> list[str]:
         """Parameters the run gave this node by name that no schema declared."""
         return sorted(self._params.explicit - self._consumed)

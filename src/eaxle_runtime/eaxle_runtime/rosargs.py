@@ -34,7 +34,10 @@ def parameter_arguments(argv: Sequence[str]) -> tuple[list[Path], dict[str, Any]
             name, sep, raw = text.partition(":=")
             if not sep or not name:
                 raise ParameterError(f"{arg} {text!r}: expected name:=value")
-            overrides[name] = yaml.safe_load(raw)
+            try:
+                overrides[name] = yaml.safe_load(raw)
+            except yaml.YAMLError:
+                raise ParameterError(f"{arg} {text!r}: the value is not valid YAML") from None
     return files, overrides
 
 

@@ -97,10 +97,3 @@ class SupervisorNode:
 
     def close(self) -> None:
         """Nothing to release."""
-
-
-def main() -> int:
-    """``ros2 run eaxle_supervisor supervisor``."""
-    from eaxle_runtime.ros_host import main as ros_main
-
-    return ros_main(SupervisorNode)

@@ -73,10 +73,3 @@ class AllocatorNode:
 
     def close(self) -> None:
         """Nothing to release."""
-
-
-def main() -> int:
-    """``ros2 run eaxle_tv allocator``."""
-    from eaxle_runtime.ros_host import main as ros_main
-
-    return ros_main(AllocatorNode)
