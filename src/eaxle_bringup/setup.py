@@ -12,6 +12,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{package_name}"]),
         (f"share/{package_name}", ["package.xml"]),
+        (f"lib/{package_name}", ["scripts/controller"]),
         (f"share/{package_name}/scenarios", glob("eaxle_bringup/scenarios/*.yaml")),
         (f"share/{package_name}/launch", glob("launch/*.launch.py")),
         (f"share/{package_name}/layouts", glob("eaxle_bringup/layouts/*")),
@@ -35,7 +36,5 @@ setup(
     description="Parameter files, graph runner and the eaxle CLI",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={
-        "console_scripts": ["eaxle = eaxle_bringup.cli:main", "controller = eaxle_bringup.rosentry:controller"]
-    },
+    entry_points={"console_scripts": ["eaxle = eaxle_bringup.cli:main"]},
 )

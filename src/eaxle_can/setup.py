@@ -12,6 +12,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{package_name}"]),
         (f"share/{package_name}", ["package.xml"]),
+        (f"lib/{package_name}", ["scripts/bridge", "scripts/ecu"]),
         (f"share/{package_name}/dbc", glob("eaxle_can/dbc/*.dbc")),
         (f"share/{package_name}/config", glob("eaxle_can/config/*.yaml")),
     ],
@@ -32,10 +33,4 @@ setup(
     description="CAN link of the eaxle graph",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={
-        "console_scripts": [
-            "bridge = eaxle_can.rosentry:bridge",
-            "ecu = eaxle_can.rosentry:ecu",
-        ]
-    },
 )

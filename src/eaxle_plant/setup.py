@@ -10,6 +10,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{package_name}"]),
         (f"share/{package_name}", ["package.xml"]),
+        (f"lib/{package_name}", ["scripts/sim"]),
         (f"share/{package_name}/config", ["eaxle_plant/config/sim.yaml"]),
     ],
     python_requires=">=3.10",
@@ -28,5 +29,4 @@ setup(
     description="Plant of the eaxle graph",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": ["sim = eaxle_plant.rosentry:sim"]},
 )

@@ -12,6 +12,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{package_name}"]),
         (f"share/{package_name}", ["package.xml"]),
+        (f"lib/{package_name}", ["scripts/supervisor"]),
         (f"share/{package_name}/config", glob(f"{package_name}/config/*.yaml")),
     ],
     python_requires=">=3.10",
@@ -22,5 +23,4 @@ setup(
     description="Supervisory mode logic of the eaxle axle",
     license="Apache-2.0",
     tests_require=["pytest"],
-    entry_points={"console_scripts": ["supervisor = eaxle_supervisor.rosentry:supervisor"]},
 )

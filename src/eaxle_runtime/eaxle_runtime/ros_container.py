@@ -254,9 +254,9 @@ class ContainerProcess:
     def __init__(
         self, context: Context, targets: Mapping[str, str], default: Sequence[str], prog: str, args: list[str]
     ) -> None:
+        init_context(context, args)  # first: a bad parameter file or ROS argument is its one line
         opts = options(prog, targets, default, args)
         classes: list[type[NodeClass]] = [load(targets[name]) for name in opts.nodes]
-        init_context(context, args)
         files, given = parameter_arguments(args)
         self.context = context
         self.graph = ContainerGraph(opts.clock)

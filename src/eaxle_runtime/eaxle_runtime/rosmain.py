@@ -20,8 +20,9 @@ may come at any moment:
 * Bad input (an unreadable or malformed parameter file, a value out of range, a parameter the
   node does not have, ROS arguments rcl refuses) is one line naming the file and key, status 2.
 
-A signal within Python's own start-up, before the entry module runs (a few tens of ms), ends the
-process the default way.
+The executables themselves (``<pkg>/scripts/<exe>``) handle both signals from their first lines,
+before they import this module (exit 0); only a signal within Python's own start-up, before
+those lines run, ends the process the default way.
 """
 
 from __future__ import annotations
@@ -86,8 +87,10 @@ def run_node(target: str, clock_source: bool = False, argv: Sequence[str] | None
 
         node_cls = load(target)
         return run(lambda ctx, args: NodeProcess(ctx, node_cls, args, clock_source), argv, signals, node_cls.NAME)
-    except Stop:
-        return 0
+    except BaseException:
+        if signals.stop:  # the signal ended the start: its Stop, or the ImportError rclpy's C extension made of it
+            return 0
+        raise
 
 
 def run_container(
@@ -102,5 +105,7 @@ def run_container(
         from eaxle_runtime.ros_host import run
 
         return run(lambda ctx, args: ContainerProcess(ctx, targets, default, prog, args), argv, signals, prog)
-    except Stop:
-        return 0
+    except BaseException:
+        if signals.stop:  # the signal ended the start: its Stop, or the ImportError rclpy's C extension made of it
+            return 0
+        raise
