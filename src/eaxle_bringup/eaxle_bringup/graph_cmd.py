@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"eaxle graph: no bag was written (see {result.logs['record']})", file=sys.stderr)
         return 1
     print(f"bag: {result.bag}")
-    return 0 if result.returncodes["sim"] == 0 else 1
+    return 0 if all(code == 0 for code in result.returncodes.values()) else 1  # each ends cleanly on SIGINT
 
 
 def wiring(graph: Graph) -> str:

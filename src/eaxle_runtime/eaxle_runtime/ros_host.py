@@ -19,9 +19,9 @@ Timers are not rclpy timers: the host fires them with the embedded graph's
   time) — as fast as they answer (``rate`` 0, with ``lockstep_timeout``) or until the next step's
   deadline in real time (then it steps with the inputs it holds and counts the miss). Before its
   first step it waits until ``/clock`` has its subscribers and its answers their publishers, then
-  publishes the first step's time and waits until its topics have their subscribers
+  publishes a time just after its start (1 ns) and waits until its topics have their subscribers
   (``clock.subscribers``: per topic, ``ros2 bag record`` included, which on simulated time
-  subscribes only once it has a time), so the bag holds every message it publishes;
+  subscribes only once it has a time), so the bag holds every message published;
 * every other node runs on its ROS clock: ``/clock`` with ``use_sim_time`` (on unless the node's
   parameters say otherwise), else the system clock. During a timer callback ``now_ns()`` is the
   timer's due time, as in the embedded graph.
@@ -198,7 +198,11 @@ class RosHost(HostBase):
         self.node.create_subscription(self.types.of(msg_type), topic, deliver, qos_profile(qos))
 
     def create_timer(self, period: float, callback: Callable[[], None]) -> Any:
-        return self.timers.add(self.now_ns(), period, callback, self.name)
+        """A timer on the grid of its period (first due at the next multiple of it), as in the embedded
+        graph, whose timers start at 0; a node that first saw the clock source's time before the
+        first step (1 ns) keeps that schedule."""
+        now = self.now_ns()
+        return self.timers.add(now - now % max(1, round(period * NS)), period, callback, self.name)
 
     def create_service(self, srv_type: type[Any], name: str, callback: Callable[[Any, Any], Any]) -> None:
         self.node.create_service(self.types.of(srv_type), name, callback)
@@ -325,46 +329,36 @@ class ClockSource:
         start_deadline = time.monotonic() + self.p.start_timeout
         if not self._wait_start(lambda: self.missing(clock_only=True), start_deadline):
             return
+        # ros2 bag record --use-sim-time subscribes to its topics only once it has a time other than
+        # 0: a time before the first step, again while waiting (a reader that matched late gets it)
+        before = self._clock(clock=host.types.time(host.sim_now_ns + 1))
+
+        def missing() -> list[str]:
+            self.clock_pub.publish(before)
+            return self.missing()
+
+        if not self._wait_start(missing, start_deadline):
+            return
+        if not self._spin_until(lambda: False, time.monotonic() + self.p.start_delay) and self._stopping():
+            return
+        pace = f"{self.p.rate:g}× real time" if self.p.rate > 0 else "as fast as answered"
+        host.logger.info(f"stepping ({pace}{', lockstep' if self.answers else ''})")
+        self._wall0, self._sim0 = time.monotonic(), host.sim_now_ns
         timers = host.timers
         while host.stop_reason is None and (due := timers.pop_due()) is not None:
             t, timer = due
             if t != host.sim_now_ns:
-                if self.steps == 0:
-                    if not self._first_step(t, start_deadline):
-                        break
-                else:
-                    self._before_step(t)
+                self._before_step(t)
                 if self._stopping():
                     break
             timer.callback()
         self.report()
 
-    def _first_step(self, t: int, start_deadline: float) -> bool:
-        """Publish the first step's time, then wait for every subscriber: ``ros2 bag record
-        --use-sim-time`` subscribes to its topics only once it has a time. False: a stop came."""
-        host = self.host
-        host.sim_now_ns = t
-        self.steps = 1
-        first = self._clock(clock=host.types.time(t))
-
-        def missing() -> list[str]:
-            self.clock_pub.publish(first)  # again while waiting: a reader that matched late still gets it
-            return self.missing()
-
-        if not self._wait_start(missing, start_deadline):
-            return False
-        if not self._spin_until(lambda: False, time.monotonic() + self.p.start_delay) and self._stopping():
-            return False
-        pace = f"{self.p.rate:g}× real time" if self.p.rate > 0 else "as fast as answered"
-        host.logger.info(f"stepping ({pace}{', lockstep' if self.answers else ''})")
-        self._wall0, self._sim0 = time.monotonic(), t
-        return True
-
     def _before_step(self, t: int) -> None:
         host = self.host
         p = self.p
         deadline = self._wall0 + (t - self._sim0) / NS / p.rate if p.rate > 0 else 0.0  # the step's wall time
-        if self.answers:
+        if self.answers and self.steps:
             last = host.sim_now_ns
             due = [topic for topic, period in self.periods.items() if period == 0 or last % period == 0]
             if due and not self._spin_until(
