@@ -36,8 +36,12 @@ def by_stamp(bag: Path, topic: str) -> dict[int, Any]:
     return out
 
 
-def test_ros_processes_reproduce_the_embedded_run(ros_ws: Path, tmp_path: Path) -> None:
-    """Scenario I in Mode 2B (C1): the plant steps in lockstep with the allocator in both hosts."""
+@pytest.mark.parametrize("layout", ["nodes", "controller"])
+def test_ros_processes_reproduce_the_embedded_run(ros_ws: Path, tmp_path: Path, layout: str) -> None:
+    """Scenario I in Mode 2B (C1): the plant steps in lockstep with the allocator in both hosts.
+
+    ``controller``: supervisor, allocator and bridge in one ``controller`` process beside the plant.
+    """
     embedded = tmp_path / "embedded"
     cfg = RunConfig(scenario=scenarios.resolve("scenario1_split_mu"), mode="2B", clutch="C1", record=embedded,
                     overrides={"allocator.report_solve_time": False})  # fmt: skip
@@ -46,8 +50,8 @@ def test_ros_processes_reproduce_the_embedded_run(ros_ws: Path, tmp_path: Path) 
         graph.run(until=3.0)
     out = tmp_path / "ros"
     res = in_namespace(
-        f"ros2 run eaxle_bringup eaxle graph scenario1_split_mu --ros --mode 2B --clutch C1 --out {out} "
-        "--set allocator.report_solve_time=false",
+        f"ros2 run eaxle_bringup eaxle graph scenario1_split_mu --ros --layout {layout} --mode 2B --clutch C1 "
+        f"--out {out} --set allocator.report_solve_time=false",
         timeout=300,
     )
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-3000:]
