@@ -61,8 +61,7 @@ ESCAPE: Run = ("scenario1_split_mu", "2B", "C1")
 LONG: Run = ("straight_gentle", "auto", None)
 SAMPLE = 0.1  # s between CPU samples
 
-PUBLISHED = re.compile(r"\]: published (.*)$")
-WENT_AHEAD = re.compile(r"(\d+) steps; went ahead without an answer [^:]*: (.*)$")
+WENT_AHEAD = re.compile(r"(\d+) steps; went ahead without an answer [^:]*: (.*)$", re.M)
 
 
 def unavailable() -> str | None:
@@ -126,14 +125,11 @@ def published(logs: list[Path]) -> tuple[dict[str, int], int]:
     counts: dict[str, int] = {}
     went_ahead = 0
     for log in logs:
-        for line in log.read_text(errors="replace").splitlines():
-            if (m := PUBLISHED.search(line)) is not None:
-                for item in m.group(1).split(";")[0].split(", "):
-                    topic, _, n = item.partition("=")
-                    if n.isdigit():
-                        counts[topic] = counts.get(topic, 0) + int(n)
-            elif (m := WENT_AHEAD.search(line)) is not None:
-                went_ahead = int(dict(item.rsplit(" ", 1) for item in m.group(2).split(", ")).get(AXLE_CMD.name, 0))
+        text = log.read_text(errors="replace")
+        for topic, n in rosgraph.published_counts(text).items():
+            counts[topic] = counts.get(topic, 0) + n
+        for m in WENT_AHEAD.finditer(text):
+            went_ahead = int(dict(item.rsplit(" ", 1) for item in m.group(2).split(", ")).get(AXLE_CMD.name, 0))
     return counts, went_ahead
 
 

@@ -15,13 +15,12 @@ import shlex
 from pathlib import Path
 
 import pytest
-import yaml
-from mcap.reader import make_reader
 
 from eaxle_bringup import rosgraph, scenarios
 from eaxle_bringup.closedloop import RunConfig
 
 from .rosenv import ROOT, in_namespace
+from .test_launch import assert_whole
 
 INSTALL = ROOT / "ros2_ws" / "install"
 #: (log name, package, executable) of every eaxle ROS 2 executable
@@ -33,7 +32,6 @@ EXECUTABLES = (
     ("ecu", "eaxle_can", "ecu"),
     ("controller", "eaxle_bringup", "controller"),
 )
-PUBLISHED = re.compile(r"\]: published (.*)$")
 
 
 def executable(pkg: str, exe: str) -> str:
@@ -74,27 +72,6 @@ def test_a_signal_while_starting_ends_every_executable_with_status_0(
         assert clean(log), (name, log)
 
 
-def published(log: str) -> dict[str, int]:
-    """The per-topic counts a process logged at its end (``published /a=1, /b=2``)."""
-    counts: dict[str, int] = {}
-    for line in log.splitlines():
-        if (m := PUBLISHED.search(line)) is not None:
-            for item in m.group(1).split(";")[0].split(", "):
-                topic, _, n = item.partition("=")
-                if n.isdigit():
-                    counts[topic] = counts.get(topic, 0) + int(n)
-    return counts
-
-
-def bag_counts(bag: Path) -> dict[str, int]:
-    (mcap_file,) = bag.glob("*.mcap")
-    with mcap_file.open("rb") as f:
-        summary = make_reader(f).get_summary()
-    assert summary is not None and summary.statistics is not None
-    counts = summary.statistics.channel_message_counts
-    return {ch.topic: counts.get(cid, 0) for cid, ch in summary.channels.items()}
-
-
 @pytest.mark.parametrize(
     ("layout", "via_can", "sig", "ros2_run"),
     [("nodes", True, "INT", True), ("controller", False, "TERM", False)],
@@ -132,17 +109,15 @@ def test_a_signal_while_running_flushes_everything_into_the_bag(
     assert "stepping" in logs["sim"]
     for name, log in logs.items():
         assert clean(log), (name, log[-3000:])
-    said = {name: published(log) for name, log in logs.items()}
+    said = {name: rosgraph.published_counts(log) for name, log in logs.items()}
     assert said["sim"].get("/eaxle/axle_state", 0) > 50  # it stepped (slowly on a loaded machine)
-    in_bag = bag_counts(bag)
+    in_bag = assert_whole(bag)  # metadata.yaml, the MCAP summary and a full read agree
     total: dict[str, int] = {}
     for counts in said.values():
         for topic, n in counts.items():
             total[topic] = total.get(topic, 0) + n
     recorded = {topic: n for topic, n in total.items() if topic in prep.topics}
     assert recorded and {topic: in_bag.get(topic, 0) for topic in recorded} == recorded
-    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    assert meta["message_count"] == sum(in_bag.values())
 
 
 @pytest.mark.parametrize(

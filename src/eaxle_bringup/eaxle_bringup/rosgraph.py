@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import re
 import signal
 import subprocess
 import time
@@ -228,6 +229,22 @@ def run(cfg: RunConfig, out: Path, timeout: float = 600.0, realtime: bool = Fals
         finally:
             signal.pthread_sigmask(signal.SIG_SETMASK, held)
     return RosRun(bag=bag, returncodes={n: p.returncode for n, p in procs.items()}, logs=logs)
+
+
+#: the line each eaxle ROS process logs at its end: ``[node]: published /a=1, /b=2[; …]``
+PUBLISHED = re.compile(r"\]: published (.*)$")
+
+
+def published_counts(log: str) -> dict[str, int]:
+    """Per topic, what the processes whose output ``log`` holds say they published (their last lines)."""
+    counts: dict[str, int] = {}
+    for line in log.splitlines():
+        if (m := PUBLISHED.search(line)) is not None:
+            for item in m.group(1).split(";")[0].split(", "):
+                topic, _, n = item.partition("=")
+                if n.isdigit():
+                    counts[topic] = counts.get(topic, 0) + int(n)
+    return counts
 
 
 def in_loopback_namespace(script: str) -> list[str]:

@@ -260,7 +260,8 @@ class ContainerProcess:
         files, given = parameter_arguments(args)
         self.context = context
         self.graph = ContainerGraph(opts.clock)
-        self._nodes: list[Node] = []
+        self.outbound = self.graph.outbound
+        self.nodes: list[Node] = []
         try:
             for cls in classes:
                 if opts.clock == "stamps":  # the rclpy clocks go unused: no /clock subscription
@@ -268,8 +269,8 @@ class ContainerProcess:
                 else:
                     overrides = sim_time_override(cls.NAME, args)
                 node = Node(cls.NAME, context=context, parameter_overrides=overrides)
-                self._nodes.append(node)
-                if opts.clock == "ros" and len(self._nodes) == 1:
+                self.nodes.append(node)
+                if opts.clock == "ros" and len(self.nodes) == 1:
                     self.graph.now_ns = self._clock_ns()  # timers count from now
                 params = resolve_parameters(cls, str(node.get_name()), files, given, "--ros-args -p")
                 self.graph.add_ros(cls, node, params, set(given))
@@ -280,25 +281,17 @@ class ContainerProcess:
             self.graph.wire()
         except BaseException:
             self.close()
-            for node in self._nodes:
+            for node in self.nodes:
                 node.destroy_node()
             raise
 
-    @property
-    def nodes(self) -> list[Node]:
-        return self._nodes
-
-    @property
-    def outbound(self) -> list[Outbound]:
-        return self.graph.outbound
-
     def _clock_ns(self) -> int:
-        return int(self._nodes[0].get_clock().now().nanoseconds)
+        return int(self.nodes[0].get_clock().now().nanoseconds)
 
     def run(self, spinner: Spinner, signals: Signals) -> None:
         graph = self.graph
         ros_clock = graph.clock == "ros"
-        wall = ros_clock and not self._nodes[0].get_parameter("use_sim_time").value
+        wall = ros_clock and not self.nodes[0].get_parameter("use_sim_time").value
         while self.context.ok() and not signals.stop and not graph.stopping():
             wait = IDLE
             if ros_clock:
@@ -309,6 +302,6 @@ class ContainerProcess:
             spinner.spin_once(wait)
 
     def close(self) -> None:
-        if self._nodes:
-            self.graph.report(self._nodes[0].get_logger())
+        if self.nodes:
+            self.graph.report(self.nodes[0].get_logger())
         self.graph.close()

@@ -384,18 +384,16 @@ class ClockSource:
 
 
 class Process(Protocol):
-    """What :func:`run` drives: the rclpy nodes of one process and its loop."""
+    """What :func:`run` drives: the rclpy nodes of one process, their counting publishers and its loop."""
 
-    @property
-    def nodes(self) -> list[Node]: ...
+    nodes: list[Node]
+    outbound: list[Outbound]
 
     def run(self, spinner: Spinner, signals: Signals) -> None: ...
 
     def close(self) -> None:
         """Close the node instances (buses, files)."""
 
-    @property
-    def outbound(self) -> list[Outbound]: ...
 
 
 def init_context(context: Context, args: list[str]) -> None:
@@ -423,7 +421,8 @@ class NodeProcess:
         init_context(context, args)
         overrides = [] if clock_source else sim_time_override(node_cls.NAME, args)
         self.node = Node(node_cls.NAME, context=context, parameter_overrides=overrides)
-        self._nodes = [self.node]
+        self.nodes = [self.node]
+        self.outbound: list[Outbound] = []
         defaults = [*node_cls.DEFAULTS]
         if clock_source:
             defaults.append(package_file("eaxle_runtime", "config/clock_source.yaml"))
@@ -432,6 +431,7 @@ class NodeProcess:
         try:
             params = resolve_parameters(node_cls, str(self.node.get_name()), files, given, "--ros-args -p", defaults)
             self.host = RosHost(self.node, params, clock_source=clock_source)
+            self.outbound = self.host.outbound
             self.instance = node_cls(self.host)
             clock_params = self.host.parameters(ClockSourceParams, CLOCK_PREFIX) if clock_source else None
             self.clock = ClockSource(self.host, clock_params) if clock_params is not None else None
@@ -440,14 +440,6 @@ class NodeProcess:
             self.close()
             self.node.destroy_node()
             raise
-
-    @property
-    def nodes(self) -> list[Node]:
-        return self._nodes
-
-    @property
-    def outbound(self) -> list[Outbound]:
-        return self.host.outbound
 
     def run(self, spinner: Spinner, signals: Signals) -> None:
         if self.clock is not None:
