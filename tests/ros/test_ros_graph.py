@@ -3,7 +3,9 @@
 The plant steps in lockstep with the allocator, so the two runs share their schedule: every step
 is in both bags, nothing lost, and the metrics agree. Bit equality is not asserted: the supervisor's
 ModeState comes from another process than the plant's AxleState, and which of the two reaches the
-allocator first is up to DDS (a mode change can take effect one 1 ms step later under ROS).
+allocator first is up to DDS (a mode change can take effect one 1 ms step later under ROS, and the
+scenario may then end a step earlier or later). In the controller layout the supervisor and the
+allocator share one process and its in-process FIFO order, so the steps are the embedded run's.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from eaxle_runtime.msgs import message_types
 from .rosenv import in_namespace
 
 TYPES = message_types()
+MS = 1_000_000
 COMPARED = tuple(spec.name for spec in (AXLE_STATE, VEHICLE_STATE, DRIVER_INPUT, AXLE_CMD))
 
 
@@ -58,7 +61,12 @@ def test_ros_processes_reproduce_the_embedded_run(ros_ws: Path, tmp_path: Path, 
     for topic in COMPARED:
         ours, theirs = by_stamp(embedded, topic), by_stamp(out / "bag", topic)
         assert len(ours) > 300
-        assert theirs.keys() == ours.keys(), topic  # every step, none lost
+        steps = sorted(theirs)
+        assert steps == [k * MS for k in range(1, len(steps) + 1)], topic  # every step from the first, none lost
+        if layout == "controller":  # supervisor and allocator in one process: the embedded order exactly
+            assert theirs.keys() == ours.keys(), topic
+        else:  # a mode change one step later can move the step that reaches the stop speed
+            assert abs(len(theirs) - len(ours)) <= 2, topic
     ev = evaluate_runs([embedded, out / "bag"])
     assert ev.errors == []
     e_embedded, e_ros = (r.metrics.escape for r in ev.results if r.metrics is not None)
