@@ -51,15 +51,15 @@ from rclpy.parameter import Parameter
 from rclpy.utilities import remove_ros_args
 
 from eaxle_params import paramfile
-from eaxle_params.schema import ParameterError, Spec
+from eaxle_params.schema import ParameterError
 from eaxle_runtime.backend import RosidlBackend
 from eaxle_runtime.graph import EmbeddedHost, Graph
 from eaxle_runtime.host import NodeClass, resolve_parameters
 from eaxle_runtime.interface import AXLE_STATE, DRIVER_INPUT, TOPICS, VEHICLE_STATE
 from eaxle_runtime.ros_host import (
     IDLE,
+    OnRclpyNode,
     Outbound,
-    declare,
     init_context,
     qos_profile,
     rclpy_declared,
@@ -106,20 +106,13 @@ def options(prog: str, targets: Mapping[str, str], default: Sequence[str], args:
     return Options(nodes, ns.clock)
 
 
-class ContainedHost(EmbeddedHost):
+class ContainedHost(OnRclpyNode, EmbeddedHost):
     """A hosted node: the graph's messaging, timers and clock; its own rclpy node's parameters, logger, services."""
 
     def __init__(self, graph: ContainerGraph, node: Node, params: paramfile.ParamSet, shared: set[str]) -> None:
         super().__init__(graph, str(node.get_name()), params, {})
         self.node = node
         self._shared = shared  # -p names every hosted node is given
-
-    @property
-    def logger(self) -> Any:
-        return self.node.get_logger()
-
-    def _declare(self, full: str, spec: Spec, resolved: Any) -> Any:
-        return declare(self.node, full, spec, resolved)
 
     def unconsumed(self) -> list[str]:
         return [n for n in rclpy_declared(self.node, super().unconsumed()) if n not in self._shared]

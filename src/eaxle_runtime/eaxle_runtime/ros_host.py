@@ -150,7 +150,20 @@ class _Client:
         future.add_done_callback(lambda f: on_response(f.result()))
 
 
-class RosHost(HostBase):
+class OnRclpyNode:
+    """A host's logger and parameter declarations on its rclpy node (with descriptors)."""
+
+    node: Node
+
+    @property
+    def logger(self) -> Any:
+        return self.node.get_logger()
+
+    def _declare(self, full: str, spec: Spec, resolved: Any) -> Any:
+        return declare(self.node, full, spec, resolved)
+
+
+class RosHost(OnRclpyNode, HostBase):
     """The :class:`~eaxle_runtime.host.Host` of a node class inside an ``rclpy.node.Node``."""
 
     def __init__(self, node: Node, params: paramfile.ParamSet, clock_source: bool = False) -> None:
@@ -166,13 +179,6 @@ class RosHost(HostBase):
         self.subscribed: set[str] = set()
         # called after the node's own callback for the topic (the clock source's answer tracking)
         self.after_callback: dict[str, Callable[[Any], None]] = {}
-
-    @property
-    def logger(self) -> Any:
-        return self.node.get_logger()
-
-    def _declare(self, full: str, spec: Spec, resolved: Any) -> Any:
-        return declare(self.node, full, spec, resolved)
 
     def unconsumed(self) -> list[str]:
         """As the embedded host's, less the parameters rclpy declares itself (``use_sim_time``, …)."""
