@@ -140,6 +140,10 @@ class Outbound:
         self.count += 1
         self.pub.publish(msg)
 
+    def get_subscription_count(self) -> int:
+        """The matched subscriptions, as rclpy's publisher counts them."""
+        return int(self.pub.get_subscription_count())
+
 
 class _Client:
     def __init__(self, client: Any) -> None:
