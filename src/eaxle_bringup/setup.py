@@ -12,6 +12,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{package_name}"]),
         (f"share/{package_name}", ["package.xml"]),
+        (f"lib/{package_name}", ["scripts/controller"]),
         (f"share/{package_name}/scenarios", glob("eaxle_bringup/scenarios/*.yaml")),
         (f"share/{package_name}/launch", glob("launch/*.launch.py")),
         (f"share/{package_name}/layouts", glob("eaxle_bringup/layouts/*")),

@@ -110,7 +110,7 @@ class _Publisher:
 
     def __init__(self, graph: Graph, topic: Topic) -> None:
         self._topic = topic
-        self.msg_type = topic.msg_type
+        self.msg_type = graph.backend.of(topic.msg_type)
         self.publish = graph._publisher(topic)
 
     def get_subscription_count(self) -> int:
