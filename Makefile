@@ -3,7 +3,7 @@ SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-PKGS := eaxle_params eaxle_model eaxle_runtime eaxle_plant eaxle_supervisor eaxle_tv eaxle_can eaxle_analysis eaxle_bringup
+PKGS := eaxle_params eaxle_model eaxle_runtime eaxle_plant eaxle_supervisor eaxle_tv eaxle_analysis eaxle_can eaxle_bringup
 STAMP := $(VENV)/.installed
 OUT ?= out
 

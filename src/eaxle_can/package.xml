@@ -10,6 +10,7 @@
   <depend>eaxle_params</depend>
   <depend>eaxle_model</depend>
   <depend>eaxle_runtime</depend>
+  <depend>eaxle_analysis</depend>
   <depend>eaxle_msgs</depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>can_msgs</exec_depend>

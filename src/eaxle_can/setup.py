@@ -20,6 +20,7 @@ setup(
         "eaxle_params",
         "eaxle_model",
         "eaxle_runtime",
+        "eaxle_analysis",
         "cantools>=39.4",
         "crccheck>=1.0",
         "python-can>=4.3",

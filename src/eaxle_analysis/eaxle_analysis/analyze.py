@@ -127,7 +127,7 @@ def evaluate_runs(
     results = load_results(run_paths, progress)
     base = next((r for r in results if base_path is not None and r.path.resolve() == base_path.resolve()), None)
     errors: list[str] = []
-    if base is not None and (base.metrics is None or base.metrics.window is None):
+    if base is not None and not base.errors and (base.metrics is None or base.metrics.window is None):
         errors.append(f"{base.path}: --baseline run has no Scenario II window metrics; no ΔT_w gains")
         base = None
     results = with_baselines(results, base)

@@ -136,7 +136,7 @@ def _storage_files(path: Path) -> tuple[list[Path], dict[str, Any] | None, list[
         info = doc["rosbag2_bagfile_information"]
         files = [path / Path(p).name for p in info["relative_file_paths"]]
         storage = info.get("storage_identifier", "")
-    except (OSError, yaml.YAMLError, KeyError, TypeError) as exc:
+    except (OSError, ValueError, yaml.YAMLError, KeyError, TypeError) as exc:  # ValueError: not UTF-8
         raise BagError(f"{meta_path}: not a rosbag2 metadata file ({type(exc).__name__}: {exc})") from exc
     if storage != "mcap":
         raise BagError(f"{meta_path}: storage {storage!r} is not supported (record with -s mcap)")
@@ -200,7 +200,8 @@ def _read_indexed(
         total = sum(c.msgcount for c in conns)
         for c in conns:
             raws.setdefault(c.topic, _Raw(c.msgtype))
-        for n, (conn, t_ns, data) in enumerate(reader.messages(connections=conns), start=1):
+        messages = reader.messages(connections=conns) if conns else ()  # rosbags reads every topic for []
+        for n, (conn, t_ns, data) in enumerate(messages, start=1):
             raw = raws[conn.topic]
             raw.log_ns.append(t_ns)
             raw.data.append(data)

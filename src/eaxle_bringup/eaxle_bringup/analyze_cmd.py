@@ -7,7 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any, TextIO
 
-from eaxle_analysis.analyze import analyze
+from eaxle_analysis.analyze import Analysis, analyze
+from eaxle_bringup.errors import UserError, writing
 
 
 def add_parser(sub: Any) -> None:
@@ -66,23 +67,24 @@ class _Progress:
 def run(args: argparse.Namespace) -> int:
     """Analyse the runs; 0 when every input was sound and every window whole (or partial ones accepted), else 1."""
     if args.out.exists() and not args.out.is_dir():
-        print(f"eaxle analyze: error: --out {args.out} exists and is not a directory", file=sys.stderr)
-        return 2
+        raise UserError(f"--out {args.out} exists and is not a directory; give a new or existing folder")
     progress = None if args.quiet else _Progress(sys.stderr)
-    result = analyze(args.runs, args.out, baseline=args.baseline, progress=progress)
+    with writing(args.out):
+        result = analyze(args.runs, args.out, baseline=args.baseline, progress=progress)
     print(result.summary)
     print(f"\nReport:  {result.report_path}\nMetrics: {result.metrics_path}")
-    status = 0
-    if result.errors:
-        print(f"\neaxle analyze: {len(result.errors)} problem(s); the results are partial:", file=sys.stderr)
-        for e in result.errors:
-            print(f"  - {e}", file=sys.stderr)
-        status = 1
-    if result.partial:
-        accepted = "accepted (--accept-partial)" if args.accept_partial else "exit status 1; --accept-partial accepts"
-        print(f"\neaxle analyze: {len(result.partial)} partial window(s), {accepted}:", file=sys.stderr)
-        for p in result.partial:
-            print(f"  - {p}", file=sys.stderr)
-        if not args.accept_partial:
-            status = 1
-    return status
+    for line in problems(result, args.accept_partial):
+        print(f"eaxle analyze: {line}", file=sys.stderr)
+    return 1 if result.errors or (result.partial and not args.accept_partial) else 0
+
+
+def problems(result: Analysis, accept_partial: bool) -> list[str]:
+    """One line per run that has problems (its errors, then its partial windows), then the others."""
+    accepted = "accepted (--accept-partial)" if accept_partial else "exit status 1 unless --accept-partial"
+    lines = [
+        "; ".join([*r.errors, *(f"partial: {p}; {accepted}" for p in r.partial)])
+        for r in result.results
+        if r.errors or r.partial
+    ]
+    own = {e for r in result.results for e in r.errors}
+    return lines + [e for e in result.errors if e not in own]

@@ -1,11 +1,12 @@
-"""``eaxle can replay|export``: a recorded run's CAN frames to a bus or a log file (issue 7 §5)."""
+"""``eaxle can replay|export``: a recorded run's CAN frames to a bus or a log file."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 from typing import Any
 
-from eaxle_bringup.errors import UserError
+from eaxle_bringup.errors import UserError, writing
 from eaxle_can import replay
 
 
@@ -25,6 +26,7 @@ def add_parser(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Dispatch to replay or export."""
     try:
-        return replay.run(args)
-    except (ValueError, OSError) as exc:
+        with writing(args.out) if args.can_command == "export" else contextlib.nullcontext():
+            return replay.run(args, prog=f"eaxle can {args.can_command}")
+    except ValueError as exc:
         raise UserError(str(exc)) from exc

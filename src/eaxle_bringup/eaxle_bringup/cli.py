@@ -1,8 +1,9 @@
 """``eaxle``: the command line of the eaxle e-axle project.
 
 Each subcommand lives in its own module with ``add_parser(subparsers)`` and a ``run(args)`` that
-returns the exit status; errors the user can fix (a bad parameter, tooth set, file) print one line
-and exit with status 2. Ctrl-C (SIGINT) ends a command with status 130 and SIGTERM (``kill``,
+returns the exit status; errors the user can fix (a bad option, parameter, tooth set, file, a full
+disk) print one line naming the option, key or file, what was wrong and what is allowed, and exit
+with status 2 (:mod:`eaxle_bringup.errors`). Ctrl-C (SIGINT) ends a command with status 130 and SIGTERM (``kill``,
 ``timeout``, systemd, ``docker stop``) with 143, without a traceback and with any bag finalized;
 the signals are handled from the first instant, before the commands' modules are imported.
 """
@@ -13,17 +14,25 @@ import argparse
 import contextlib
 import signal
 import sys
+import typing
 from collections.abc import Iterator, Sequence
 from types import FrameType
 
-from eaxle_bringup.errors import EXIT_INTERRUPTED, EXIT_TERMINATED, Terminated
+from eaxle_bringup.errors import EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_USAGE, Terminated
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line (argparse prints the usage first)."""
+
+    def error(self, message: str) -> typing.NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def parser() -> argparse.ArgumentParser:
     """The full argument parser (also used to render ``--help``)."""
     from eaxle_bringup import analyze_cmd, bag_cmd, can_cmd, design_cmd, graph_cmd, modal_cmd, run_cmd
 
-    top = argparse.ArgumentParser(
+    top = OneLineParser(
         prog="eaxle",
         description=(
             "Reconfigurable dual-motor compound-planetary e-axle (Liu et al., Actuators 2026, 15, 268): "
@@ -59,17 +68,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     name = "eaxle"
     with _sigterm_raises():
         try:
-            from eaxle_bringup.errors import UserError
-            from eaxle_model.gears import GearError
-            from eaxle_params.schema import ParameterError
+            from eaxle_bringup.errors import message, user_errors
 
-            args = parser().parse_args(argv)
+            try:
+                args = parser().parse_args(argv)
+            except SystemExit as exc:  # --help, or a usage error already printed
+                return exc.code if isinstance(exc.code, int) else EXIT_USAGE
             name = f"eaxle {args.command}"
             try:
                 return int(args.handler(args))
-            except (UserError, ParameterError, GearError) as exc:
-                print(f"{name}: error: {exc}", file=sys.stderr)
-                return 2
+            except BrokenPipeError:
+                raise
+            except user_errors() as exc:
+                print(f"{name}: error: {message(exc)}", file=sys.stderr)
+                return EXIT_USAGE
         except KeyboardInterrupt:
             print(f"{name}: interrupted", file=sys.stderr)
             return EXIT_INTERRUPTED

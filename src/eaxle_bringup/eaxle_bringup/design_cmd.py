@@ -5,16 +5,32 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
 from eaxle_analysis.design_figures import figure_boundaries, figure_indices
-from eaxle_model.axle import PREFIX, load_axle
+from eaxle_bringup import paramcheck
+from eaxle_bringup.errors import UserError, writing
+from eaxle_model.axle import PREFIX, AxleParams, load_axle
 from eaxle_model.design import format_summary, summary
-from eaxle_model.gears import ToothSet
-from eaxle_model.toothsearch import DEFAULT_LIMITS, search
-from eaxle_params import paramfile
-from eaxle_params.schema import ParameterError, flatten
+from eaxle_model.gears import GearError, ToothSet
+from eaxle_model.toothsearch import DEFAULT_LIMITS, SearchLimits, search
+from eaxle_params import argtypes, paramfile
+from eaxle_params.schema import ParameterError, build, check, flatten
+
+#: why ``eaxle design`` does not read a node's section of a parameter file
+UNUSED = "eaxle design reads the axle.* parameters of the '/**' entries"
+#: the search limits: the option that sets each and what it bounds
+LIMIT_OPTIONS = {
+    "z_min": ("--z-min", "least teeth of any external gear"),
+    "z_sun_max": ("--z-sun-max", "most sun teeth"),
+    "z_planet_max": ("--z-planet-max", "most planet teeth"),
+    "z_ring_max": ("--z-ring-max", "most ring teeth"),
+    "z_final_max": ("--z-final-max", "most final-gear teeth"),
+    "ring_planet_min": ("--ring-planet-min", "least z_ring − z_planet of an internal mesh"),
+    "mismatch_max": ("--mismatch-max", "largest centre-distance mismatch of a ring mesh, modules"),
+}
 
 
 def add_parser(sub: Any) -> None:
@@ -63,35 +79,19 @@ def add_parser(sub: Any) -> None:
             "centre-distance mismatch at a common module; best first."
         ),
     )
-    lim = DEFAULT_LIMITS
-    s.add_argument("--lambda", dest="lam", type=float, required=True, help="target λ (> 1)")
-    s.add_argument("--iw", type=float, required=True, help="target total reduction i_w")
-    s.add_argument("--lambda-tol", type=float, default=0.01, help="relative λ tolerance (default 0.01)")
-    s.add_argument("--iw-tol", type=float, default=0.01, help="relative i_w tolerance (default 0.01)")
-    s.add_argument("--count", type=int, default=20, help="how many sets to list, 0 for all (default 20)")
+    s.add_argument("--lambda", dest="lam", type=argtypes.real(above=1.0), required=True, help="target λ (> 1)")
+    s.add_argument("--iw", type=argtypes.positive, required=True, help="target total reduction i_w (> 0)")
     s.add_argument(
-        "--z-min", type=int, default=lim.z_min, help=f"least teeth of any external gear (default {lim.z_min})"
+        "--lambda-tol", type=argtypes.positive, default=0.01, help="relative λ tolerance, > 0 (default 0.01)"
     )
-    s.add_argument("--z-sun-max", type=int, default=lim.z_sun_max, help=f"most sun teeth (default {lim.z_sun_max})")
+    s.add_argument("--iw-tol", type=argtypes.positive, default=0.01, help="relative i_w tolerance, > 0 (default 0.01)")
     s.add_argument(
-        "--z-planet-max", type=int, default=lim.z_planet_max, help=f"most planet teeth (default {lim.z_planet_max})"
+        "--count", type=argtypes.integer(at_least=0), default=20, help="how many sets to list, 0 for all (default 20)"
     )
-    s.add_argument("--z-ring-max", type=int, default=lim.z_ring_max, help=f"most ring teeth (default {lim.z_ring_max})")
-    s.add_argument(
-        "--z-final-max", type=int, default=lim.z_final_max, help=f"most final-gear teeth (default {lim.z_final_max})"
-    )
-    s.add_argument(
-        "--ring-planet-min",
-        type=int,
-        default=lim.ring_planet_min,
-        help=f"least z_ring − z_planet of an internal mesh (default {lim.ring_planet_min})",
-    )
-    s.add_argument(
-        "--mismatch-max",
-        type=float,
-        default=lim.mismatch_max,
-        help=f"largest centre-distance mismatch of a ring mesh, modules (default {lim.mismatch_max})",
-    )
+    for name, (option, text) in LIMIT_OPTIONS.items():
+        default = getattr(DEFAULT_LIMITS, name)
+        kind = argtypes.finite if isinstance(default, float) else argtypes.integer()
+        s.add_argument(option, dest=name, type=kind, default=default, help=f"{text} (default {default})")
     s.add_argument("--json", action="store_true", help="print a JSON list")
     s.set_defaults(handler=run_search)
 
@@ -106,12 +106,26 @@ def _overrides(items: list[str]) -> dict[str, Any]:
     return out
 
 
+def teeth_values(text: str | None, prefix: str = "") -> dict[str, Any]:
+    """``--teeth zS,…,zf`` as parameter values (``teeth.z_s`` …); {} when the option was not given."""
+    if text is None:
+        return {}
+    try:
+        teeth = ToothSet.parse(text)
+    except GearError as exc:
+        raise UserError(f"--teeth {exc}") from None
+    values = {f"teeth.{k}": v for k, v in flatten(teeth).items()}
+    for name, value in values.items():
+        check(AxleParams, name, value, "--teeth")
+    return {prefix + name: value for name, value in values.items()}
+
+
 def run(args: argparse.Namespace) -> int:
     """Print the design summary and write the figures."""
     overrides = _overrides(args.overrides)
-    if args.teeth:
-        teeth = ToothSet.parse(args.teeth)
-        overrides.update({f"teeth.{k}": v for k, v in flatten(teeth).items()})
+    overrides.update(teeth_values(args.teeth))
+    for note in paramcheck.check_files(args.params, running=(), unused=UNUSED):
+        print(f"eaxle design: note: {note}", file=sys.stderr)
     params = load_axle(args.params, overrides)
     s = summary(params)
     if args.json:
@@ -119,27 +133,32 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(format_summary(s))
     if args.plot is not None:
-        args.plot.mkdir(parents=True, exist_ok=True)
         r = params.ratios
-        f6 = figure_indices(r.lam, args.plot / "fig06_indices.png")
-        f7 = figure_boundaries(params.t0, r, args.plot / "fig07_boundaries.png", params.clutch.capacity_slip)
+        with writing(args.plot):
+            args.plot.mkdir(parents=True, exist_ok=True)
+            f6 = figure_indices(r.lam, args.plot / "fig06_indices.png")
+            f7 = figure_boundaries(params.t0, r, args.plot / "fig07_boundaries.png", params.clutch.capacity_slip)
         if not args.json:
             print(f"\nFigures: {f6}\n         {f7}")
     return 0
 
 
+def search_limits(args: argparse.Namespace) -> SearchLimits:
+    """The search's bounds from the options, each checked against its range and the others."""
+    values = {name: getattr(args, name) for name in LIMIT_OPTIONS}
+    limits = build(SearchLimits, values, {name: option for name, (option, _) in LIMIT_OPTIONS.items()})
+    for name in ("z_sun_max", "z_planet_max", "z_final_max"):
+        if getattr(limits, name) < limits.z_min:
+            raise UserError(
+                f"--z-min {limits.z_min} exceeds {LIMIT_OPTIONS[name][0]} {getattr(limits, name)}: no gear fits; "
+                f"give {LIMIT_OPTIONS[name][0]} ≥ --z-min"
+            )
+    return limits
+
+
 def run_search(args: argparse.Namespace) -> int:
     """List tooth sets for the target (λ, i_w)."""
-    limits = dataclasses.replace(
-        DEFAULT_LIMITS,
-        z_min=args.z_min,
-        z_sun_max=args.z_sun_max,
-        z_planet_max=args.z_planet_max,
-        z_ring_max=args.z_ring_max,
-        z_final_max=args.z_final_max,
-        ring_planet_min=args.ring_planet_min,
-        mismatch_max=args.mismatch_max,
-    )
+    limits = search_limits(args)
     found = search(args.lam, args.iw, args.lambda_tol, args.iw_tol, limits, args.count or None)
     if args.json:
         print(

@@ -11,7 +11,9 @@ import yaml
 
 from eaxle_bringup import rosgraph, scenarios
 from eaxle_bringup.closedloop import MODES, RunConfig, build
+from eaxle_bringup.errors import writing
 from eaxle_bringup.run_cmd import overrides
+from eaxle_params import argtypes
 from eaxle_runtime.graph import Graph
 from eaxle_runtime.interface import TOPICS
 
@@ -50,12 +52,14 @@ def add_parser(sub: Any) -> None:
         help="as for eaxle run; ROS: the bridge and the ECU emulator meet on python-can udp_multicast",
     )
     p.add_argument("--out", type=Path, default=Path("out/ros"), help="where --ros puts the bag, logs, params")
-    p.add_argument("--mode", default="auto", choices=MODES, help="as for eaxle run")
+    p.add_argument("--mode", choices=MODES, help="as for eaxle run")
     p.add_argument("--clutch", choices=("C1", "C2"), help="as for eaxle run")
     p.add_argument("--params", metavar="FILE", type=Path, action="append", default=[], help="as for eaxle run")
     p.add_argument("--set", metavar="NODE.PARAM=VALUE", action="append", default=[], dest="overrides",
                    help="as for eaxle run")  # fmt: skip
-    p.add_argument("--timeout", type=float, default=600.0, help="wall seconds before --ros gives up (default 600)")
+    p.add_argument(
+        "--timeout", type=argtypes.positive, default=600.0, help="wall seconds before --ros gives up (default 600)"
+    )
     p.set_defaults(handler=run)
 
 
@@ -70,9 +74,10 @@ def run(args: argparse.Namespace) -> int:
         via_can=args.via_can,
     )
     if args.prepare is not None:
-        prepared = rosgraph.prepare(cfg, args.prepare, realtime=args.realtime, record=not args.no_record)
         launch = args.prepare / "launch.yaml"
-        launch.write_text(yaml.safe_dump(prepared.launch_info(), sort_keys=False))
+        with writing(args.prepare):
+            prepared = rosgraph.prepare(cfg, args.prepare, realtime=args.realtime, record=not args.no_record)
+            launch.write_text(yaml.safe_dump(prepared.launch_info(), sort_keys=False))
         print(launch)
         return 0
     if not args.ros:

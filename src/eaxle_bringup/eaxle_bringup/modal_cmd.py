@@ -6,6 +6,7 @@ import argparse
 import dataclasses
 import json
 import math
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -15,12 +16,12 @@ import numpy as np
 from eaxle_analysis import modal_figures as mf
 from eaxle_analysis.bagread import BagError, read_bag
 from eaxle_analysis.runinfo import run_info
-from eaxle_bringup import scenarios
+from eaxle_bringup import paramcheck, scenarios
+from eaxle_bringup.design_cmd import teeth_values
 from eaxle_bringup.errors import UserError
 from eaxle_model.axle import AxleParams
-from eaxle_model.gears import ToothSet
-from eaxle_params import paramfile
-from eaxle_params.schema import ParameterError, flatten
+from eaxle_params import argtypes, paramfile
+from eaxle_params.schema import ParameterError
 from eaxle_plant import modalcheck, simparams
 from eaxle_plant.linearize import (
     CONFIGS,
@@ -104,25 +105,32 @@ def add_parser(sub: Any) -> None:
         help="clutch configuration to analyse (repeatable; default all four, or the run's own)",
     )
     p.add_argument("--clutch", choices=("C1", "C2"), default="C1", help="the clutch of 2A and 2B (default C1)")
-    p.add_argument("--speed", type=float, metavar="V", help=f"straight-running speed, m/s (default {DEFAULT_SPEED:g})")
+    p.add_argument(
+        "--speed",
+        type=argtypes.non_negative,
+        metavar="V",
+        help=f"straight-running speed, m/s, ≥ 0 (default {DEFAULT_SPEED:g})",
+    )
     p.add_argument(
         "--slip",
-        type=float,
+        type=argtypes.finite,
         metavar="W",
         help="2A: clutch slip speed Δω_c for the friction slope, rad/s (default: straight running's)",
     )
     p.add_argument(
         "--normal-force",
-        type=float,
+        type=argtypes.non_negative,
         metavar="F",
         default=DEFAULT_FORCE,
-        help=f"2A: the clutch's normal force F_N, N (default {DEFAULT_FORCE:g})",
+        help=f"2A: the clutch's normal force F_N, N, ≥ 0 (default {DEFAULT_FORCE:g})",
     )
     p.add_argument(
         "--torque", metavar="TL,TR", help="motor torques, N·m (default: equal wheel torques holding the speed)"
     )
     p.add_argument("--run", metavar="BAG", type=Path, help="take the operating point from a recorded run")
-    p.add_argument("--at", type=float, metavar="T", help="with --run: the run time of the operating point, s")
+    p.add_argument(
+        "--at", type=argtypes.finite, metavar="T", help="with --run: the run time of the operating point, s"
+    )
     p.add_argument("--stickslip", action="store_true", help="map the Mode 2A stick-slip boundary of --clutch")
     p.add_argument(
         "--runs",
@@ -156,8 +164,7 @@ def _overrides(items: Sequence[str], teeth: str | None) -> dict[str, Any]:
             raise ParameterError(
                 f"--set {item!r}: eaxle modal reads the plant's (sim.*) and the axle's (axle.*) parameters"
             )
-    if teeth:
-        out.update({f"axle.teeth.{k}": v for k, v in flatten(ToothSet.parse(teeth)).items()})
+    out.update(teeth_values(teeth, prefix="axle."))
     return out
 
 
@@ -167,11 +174,19 @@ def load_params(args: argparse.Namespace) -> tuple[AxleParams, SimParams]:
     return simparams.load([*files, *args.params], _overrides(args.overrides, args.teeth))
 
 
+def check_files(files: Sequence[Path]) -> None:
+    """Refuse a section naming no node; note the sections of nodes other than the plant (not read here)."""
+    for note in paramcheck.check_files(files, running=("sim",), unused="eaxle modal reads the plant's parameters"):
+        print(f"eaxle modal: note: {note}", file=sys.stderr)
+
+
 def _pair(text: str) -> tuple[float, float]:
     try:
         left, right = (float(x) for x in text.split(","))
     except ValueError:
         raise UserError(f"--torque {text!r}: give two motor torques TL,TR in N·m, e.g. 10,10") from None
+    if not (math.isfinite(left) and math.isfinite(right)):
+        raise UserError(f"--torque {text!r}: the motor torques must be finite numbers, N·m")
     return left, right
 
 
@@ -518,6 +533,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    check_files(args.params)
     doc: dict[str, Any] = {}
     text: list[str] = []
     if args.run is not None:

@@ -12,10 +12,9 @@ from typing import Any, TextIO
 from eaxle_analysis.analyze import evaluate_runs
 from eaxle_analysis.report import summary_text
 from eaxle_bringup import scenarios
-from eaxle_bringup.closedloop import MODES, RunConfig, build
+from eaxle_bringup.closedloop import MODES, RunConfig, build, forcing
 from eaxle_bringup.errors import EXIT_INTERRUPTED, SIGNAL_EXIT, UserError
-from eaxle_params import paramfile
-from eaxle_params.schema import ParameterError
+from eaxle_params import argtypes, paramfile
 from eaxle_runtime.graph import RunResult
 
 FOXGLOVE_PORT = 8765  # Foxglove's default for a WebSocket connection
@@ -38,14 +37,15 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--list", action="store_true", help="list the shipped scenarios and exit")
     p.add_argument(
         "--mode",
-        default="auto",
         choices=MODES,
-        help="auto: the supervisor decides; 1, 2A, 2B, 3: force that mode (the paper's comparisons)",
+        help="auto: the supervisor decides; 1, 2A, 2B, 3: force that mode (the paper's comparisons); "
+        "unset: supervisor.forced_mode decides (auto unless a --params file or --set forces one)",
     )
     p.add_argument(
         "--clutch",
         choices=("C1", "C2"),
-        help="the clutch of a forced 2A/2B (C1 couples d_L–o_R: helps a left turn, aggregates left)",
+        help="the clutch of a forced 2A/2B (C1 couples d_L–o_R: helps a left turn, aggregates left); "
+        "unset: supervisor.forced_clutch (C1)",
     )
     p.add_argument("--record", metavar="DIR", type=Path, help="write the rosbag2 bag and metrics.json into DIR")
     p.add_argument("--overwrite", action="store_true", help="replace an existing bag in DIR")
@@ -66,7 +66,13 @@ def add_parser(sub: Any) -> None:
         dest="overrides",
         help="override one parameter, e.g. --set allocator.yaw_control.kp=800.0",
     )
-    p.add_argument("--duration", type=float, metavar="S", help="simulated seconds (overrides the scenario's)")
+    p.add_argument(
+        "--duration",
+        type=argtypes.positive,
+        metavar="S",
+        help="simulated seconds, > 0 (replaces the scenario's; shorter than its evaluation window: the metrics "
+        "are marked partial, the run still succeeds)",
+    )
     p.add_argument(
         "--via-can",
         action="store_true",
@@ -75,7 +81,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--foxglove",
         nargs="?",
-        type=int,
+        type=argtypes.integer(at_least=0, at_most=65535),
         const=FOXGLOVE_PORT,
         metavar="PORT",
         help=f"live view: serve every topic on ws://127.0.0.1:PORT (default {FOXGLOVE_PORT}; 0: any free port) "
@@ -121,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"{path.stem:<28} {scenarios.describe(path)}")
         return 0
     if not args.scenario:
-        raise ParameterError("give a scenario (eaxle run --list shows them)")
+        raise UserError("give a SCENARIO: a shipped scenario's name (eaxle run --list shows them) or a scenario file")
     with tempfile.TemporaryDirectory(prefix="eaxle-run-") as tmp:
         # every run records: the metrics come from the bag, as `eaxle analyze` computes them
         record = args.record if args.record is not None else Path(tmp) / "bag"
@@ -143,9 +149,12 @@ def run_and_report(args: argparse.Namespace, record: Path, keep: bool) -> int:
     )
     live = None if args.foxglove is None else foxglove_server(args.foxglove)
     graph, recorder = build(cfg)
+    for note in cfg.notes():
+        print(f"eaxle run: note: {note}", file=sys.stderr)
     duration = float(graph.hosts["sim"].parameter_values.get("scenario.duration", 0.0)) or None
     progress = Progress(sys.stderr, duration)
-    mode = cfg.mode + (f" ({cfg.clutch})" if cfg.clutch else "")
+    mode, clutch = forcing(graph)
+    mode += f" ({clutch})" if clutch else ""
     print(f"eaxle run {cfg.scenario.stem}: mode {mode}{', via CAN' if cfg.via_can else ''}", file=sys.stderr)
     if live is not None:
         live.attach(graph)
@@ -165,6 +174,10 @@ def run_and_report(args: argparse.Namespace, record: Path, keep: bool) -> int:
     print(summary_text(ev.results, ev.comparison, runs_only=True))
     if keep:
         print(f"\nbag: {record}\nmetrics: {ev.write_metrics(record / 'metrics.json')}")
+    for reason in ev.partial:  # a run asked to end inside or before its window did what was asked
+        print(f"eaxle run: note: {reason}", file=sys.stderr)
+    for error in ev.errors:
+        print(f"eaxle run: {error}", file=sys.stderr)
     if result.signal is not None:
         print(f"stopped by {result.signal}: the bag holds the run up to the signal", file=sys.stderr)
         return SIGNAL_EXIT.get(result.signal, EXIT_INTERRUPTED)

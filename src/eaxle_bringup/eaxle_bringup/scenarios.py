@@ -27,15 +27,25 @@ def shipped() -> list[Path]:
 
 
 def resolve(name: str) -> Path:
-    """A shipped scenario by name (``scenario1_split_mu``) or a path to a scenario file."""
+    """A shipped scenario by name (``scenario1_split_mu``) or a path to a scenario file, checked (:func:`check`)."""
     path = Path(name)
-    if path.suffix in (".yaml", ".yml") and path.exists():
-        return path
-    candidate = scenario_dir() / f"{name}.yaml"
-    if candidate.exists():
-        return candidate
-    names = ", ".join(p.stem for p in shipped())
-    raise ParameterError(f"unknown scenario {name!r}: not a file, and not one of {names}")
+    if not (path.suffix in (".yaml", ".yml") and path.exists()):
+        path = scenario_dir() / f"{name}.yaml"
+        if not path.exists():
+            names = ", ".join(p.stem for p in shipped())
+            raise ParameterError(f"unknown scenario {name!r}: not a file, and not one of {names}")
+    check(path)
+    return path
+
+
+def check(path: Path) -> None:
+    """Refuse a file that sets none of the ``sim`` node's ``scenario.*`` parameters (it would run sim's defaults)."""
+    values = paramfile.for_node(SIM, [path]).values
+    if not any(name.startswith("scenario.") for name in values):
+        raise ParameterError(
+            f"{path}: not a scenario: it sets no {SIM}.scenario.* parameter "
+            f"('{SIM}: {paramfile.ROS_PARAMETERS}: scenario: …', as in {scenario_dir() / 'straight_gentle.yaml'})"
+        )
 
 
 def describe(path: Path) -> str:

@@ -74,7 +74,8 @@ def test_truncated_bag_exits_non_zero_with_partial_results(
     out = tmp_path / "out"
     assert main(["analyze", str(cut), str(bags["m2b"]), "--out", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err
-    assert "results are partial" in err and str(cut) in err and "truncated" in err
+    (line,) = err.strip().splitlines()  # one line for the one damaged run
+    assert line.startswith(f"eaxle analyze: {cut}: truncated")
     doc = json.loads((out / "metrics.json").read_text())
     cut_run = next(r for r in doc["runs"] if r["label"] == "cut")
     assert cut_run["metrics"]["escape"]["escape_time"] == pytest.approx(1.5 / 3.7)
@@ -99,7 +100,8 @@ def test_a_partly_recorded_window_exits_non_zero_unless_accepted(
     runs = [str(bags["w1"]), str(bags["w2a_cut"])]
     assert main(["analyze", *runs, "--out", str(tmp_path / "strict"), "--quiet"]) == 1
     cap = capsys.readouterr()
-    assert "1 partial window(s), exit status 1; --accept-partial accepts" in cap.err
+    (line,) = cap.err.strip().splitlines()
+    assert line.startswith("eaxle analyze: partial: ") and line.endswith("exit status 1 unless --accept-partial")
     assert "t ∈ [0.6, 0.9] s is only partly recorded (data t ∈ [0.600, 0.650] s, 17 % of it)" in cap.err
     assert "0.08 (partial)" in cap.out and "partial" in cap.out.split("Comparison with the paper")[0]
     assert "(PARTIAL: its window is only partly recorded)" in cap.out  # the paper table's source

@@ -145,9 +145,7 @@ def test_bad_runs(run_2a: Path, tmp_path: Path, capsys: pytest.CaptureFixture[st
 
 def test_help_explains(capsys: pytest.CaptureFixture[str]) -> None:
     assert "modal" in parser().format_help()
-    with pytest.raises(SystemExit) as done:
-        main(["modal", "--help"])
-    assert done.value.code == 0
+    assert main(["modal", "--help"]) == 0
     text = capsys.readouterr().out
     for option in ("--stickslip", "--runs", "--run", "--at", "--verify", "--plot", "--speed", "--slip", "--config"):
         assert option in text

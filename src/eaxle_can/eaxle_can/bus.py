@@ -30,16 +30,32 @@ class BusParams:
     dbc: str = spec("", "DBC file; empty: the shipped eaxle.dbc")
 
 
+class BusError(Exception):
+    """A bus cannot be opened: an interface python-can does not know, or one the system cannot open."""
+
+
 def open_bus(interface: str, channel: str, bitrate: int) -> can.BusABC | None:
-    """The python-can bus for these parameters (classic CAN, standard IDs), or None for :data:`NO_BUS`."""
+    """The python-can bus for these parameters (classic CAN, standard IDs), or None for :data:`NO_BUS`.
+
+    Raises :class:`BusError` whose message begins ``interface 'NAME'`` (so that a caller can put the
+    option or parameter in front: ``--interface 'nosuch' …``, ``bridge.interface 'nosuch' …``) and
+    names the channel or, for an unknown interface, the interfaces python-can has.
+    """
     if interface == NO_BUS:
         return None
+    if interface not in can.interfaces.VALID_INTERFACES:
+        known = ", ".join(sorted(can.interfaces.VALID_INTERFACES))
+        raise BusError(f"interface {interface!r} is not a python-can interface (one of {known}, or {NO_BUS!r})")
     kwargs: dict[str, Any] = {"interface": interface, "channel": channel}
     if interface == "udp_multicast":
         kwargs["fd"] = False
     if interface not in _NO_BITRATE:
         kwargs["bitrate"] = bitrate
-    return can.Bus(**kwargs)
+    try:
+        return can.Bus(**kwargs)
+    except (can.CanError, OSError, ImportError, ValueError) as exc:  # a driver, device or channel the system lacks
+        reason = " ".join(str(exc).split())
+        raise BusError(f"interface {interface!r} channel {channel!r}: cannot open: {reason}") from exc
 
 
 def message(frame_id: int, data: bytes | bytearray, timestamp: float = 0.0) -> can.Message:

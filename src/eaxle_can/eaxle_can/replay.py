@@ -8,6 +8,9 @@ A run's bag holds the bridge's frames as can_msgs/Frame on ``/eaxle/can/tx`` (an
 
 ``python -m eaxle_can.replay replay RUN --interface socketcan --channel vcan0 [--rate 1.0] [--loop]``
 ``python -m eaxle_can.replay export RUN out.log|out.asc|out.blf``
+
+A cut or corrupt bag is read as ``eaxle analyze`` reads it: its readable frames are exported or
+replayed, one line says what is missing, and the exit status is 1.
 """
 
 from __future__ import annotations
@@ -22,44 +25,66 @@ from pathlib import Path
 from typing import Any
 
 import can
-from rosbags.rosbag2 import Reader
+from can.io.logger import MESSAGE_WRITERS
 
-from eaxle_can.bus import open_bus
+from eaxle_analysis.bagread import BagError, read_bag
+from eaxle_can.bus import BusError, open_bus
+from eaxle_params import argtypes
 from eaxle_runtime.interface import CAN_RX, CAN_TX
-from eaxle_runtime.msgs import message_types
 
 TX = CAN_TX.name
 RX = CAN_RX.name
 CAN_FRAME = CAN_TX.typename
 
 
-def bag_frames(bag: str | Path, topics: Iterable[str] = (TX,)) -> Iterator[can.Message]:
-    """The can_msgs/Frame messages of ``topics`` in ``bag`` as ``can.Message``, stamped with bag time (s)."""
-    store = message_types().store
-    wanted = set(topics)
-    with Reader(Path(bag)) as reader:
-        connections = [c for c in reader.connections if c.topic in wanted and c.msgtype == CAN_FRAME]
-        if not connections:
-            found = ", ".join(sorted({c.topic for c in reader.connections})) or "none"
-            raise ValueError(f"{bag}: no {CAN_FRAME} on {', '.join(sorted(wanted))} (topics: {found})")
-        for connection, t_ns, raw in reader.messages(connections=connections):
-            f: Any = store.deserialize_cdr(raw, connection.msgtype)
-            yield can.Message(
-                timestamp=t_ns / 1e9,
-                arbitration_id=int(f.id),
-                is_extended_id=bool(f.is_extended),
-                is_remote_frame=bool(f.is_rtr),
-                is_error_frame=bool(f.is_error),
-                dlc=int(f.dlc),
-                data=bytes(f.data[: f.dlc]),
-            )
+#: the can_msgs/Frame fields a frame is rebuilt from
+FIELDS = ("id", "is_extended", "is_rtr", "is_error", "dlc", "data")
 
 
-def export(bag: str | Path, out: str | Path, topics: Iterable[str] = (TX,)) -> int:
-    """Write the frames of ``topics`` to ``out`` (format by suffix); the number written."""
+@dataclasses.dataclass(frozen=True)
+class Frames:
+    """The frames read from a bag, and why they may be only part of what it held."""
+
+    messages: list[can.Message]
+    damage: str | None = None  # the bag is cut short or corrupt (as ``eaxle analyze`` says); None: sound
+
+
+def read_frames(bag: str | Path, topics: Iterable[str] = (TX,)) -> Frames:
+    """The can_msgs/Frame messages of ``topics`` in ``bag`` as ``can.Message`` in time order, stamped in s.
+
+    The bag is read as ``eaxle analyze`` reads it (:func:`eaxle_analysis.bagread.read_bag`): a cut or
+    corrupt bag gives the frames up to the damage, and :attr:`Frames.damage` says what is missing.
+    Raises :class:`~eaxle_analysis.bagread.BagError` for what is no bag at all, ValueError for a bag
+    without frames on ``topics``.
+    """
+    wanted = sorted(set(topics))
+    read = read_bag(bag, dict.fromkeys(wanted, FIELDS))
+    tables = [read.tables[t] for t in wanted if t in read.tables and read.tables[t].typename == CAN_FRAME]
+    if not tables:
+        found = ", ".join(sorted(read.topics)) or "none"
+        raise ValueError(f"{bag}: no {CAN_FRAME} on {', '.join(wanted)} (topics: {found})")
+    messages = [
+        can.Message(
+            timestamp=int(tab.t_ns[i]) / 1e9,
+            arbitration_id=int(tab["id"][i]),
+            is_extended_id=bool(tab["is_extended"][i]),
+            is_remote_frame=bool(tab["is_rtr"][i]),
+            is_error_frame=bool(tab["is_error"][i]),
+            dlc=int(tab["dlc"][i]),
+            data=bytes(tab["data"][i][: int(tab["dlc"][i])]),
+        )
+        for tab in tables
+        for i in range(len(tab))
+    ]
+    messages.sort(key=lambda m: m.timestamp)
+    return Frames(messages, read.truncated)
+
+
+def export(messages: Iterable[can.Message], out: str | Path) -> int:
+    """Write ``messages`` to ``out`` (the format by its suffix); the number written."""
     count = 0
     with can.Logger(str(out)) as writer:
-        for msg in bag_frames(bag, topics):
+        for msg in messages:
             writer.on_message_received(msg)
             count += 1
     return count
@@ -131,8 +156,12 @@ def add_commands(sub: Any) -> None:
     rp.add_argument("run", type=Path, help="the run's bag folder")
     rp.add_argument("--interface", default="socketcan", help="python-can interface (default socketcan)")
     rp.add_argument("--channel", default="vcan0", help="python-can channel (default vcan0)")
-    rp.add_argument("--bitrate", type=int, default=1_000_000, help="bit/s (default 1000000, the DBC's)")
-    rp.add_argument("--rate", type=float, default=1.0, help="playback speed factor (default 1.0)")
+    rp.add_argument(
+        "--bitrate", type=argtypes.integer(above=0), default=1_000_000, help="bit/s, > 0 (default 1000000, the DBC's)"
+    )
+    rp.add_argument(
+        "--rate", type=argtypes.positive, default=1.0, help="playback speed factor, > 0 (default 1.0: recorded timing)"
+    )
     rp.add_argument("--loop", action="store_true", help="start over at the end until Ctrl-C")
     rp.add_argument("--topic", action="append", help=f"Frame topics to send (default {TX})")
     ex = sub.add_parser(
@@ -146,32 +175,69 @@ def add_commands(sub: Any) -> None:
     ex.add_argument("--topic", action="append", help=f"Frame topics to write (default {TX})")
 
 
-def run(args: argparse.Namespace) -> int:
-    """Carry out ``replay`` or ``export`` as parsed by :func:`add_commands`."""
+def run(args: argparse.Namespace, prog: str = "python -m eaxle_can.replay") -> int:
+    """Carry out ``replay`` or ``export`` as parsed by :func:`add_commands`.
+
+    As ``eaxle analyze`` does with a bag: one line on stderr (after ``prog``) and exit status 1 for
+    what is no bag or holds no frames, and for a cut or corrupt bag, whose readable frames are still
+    exported or replayed. Bad options raise ValueError.
+    """
     topics = args.topic or [TX]
     if args.can_command == "export":
-        print(f"{export(args.run, args.out, topics)} frames written to {args.out}")
-        return 0
-    if args.rate <= 0:
-        raise ValueError("--rate must be positive")
-    # read the whole run first: decoding bag chunks while sending would delay frames by up to 0.1 s
-    frames = list(scaled(bag_frames(args.run, topics), args.rate))
-    bus = open_bus(args.interface, args.channel, args.bitrate)
+        _check_suffix(args.out)
+    try:
+        # read the whole run first: decoding bag chunks while sending would delay frames by up to 0.1 s
+        frames = read_frames(args.run, topics)
+    except (BagError, ValueError) as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 1
+    if args.can_command == "export":
+        done = f"{export(frames.messages, args.out)} frames written to {args.out}"
+        print(done)
+    else:
+        done = _replay(args, frames.messages)
+    if frames.damage is not None:
+        print(f"{prog}: {args.run}: {frames.damage}; {done} (the readable part)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _check_suffix(out: Path) -> None:
+    """Refuse an export file whose suffix names no python-can writer (``.log.gz``: compressed ``.log``)."""
+    suffixes = [x.lower() for x in out.suffixes]
+    kind = suffixes[-2] if suffixes[-1:] == [".gz"] and len(suffixes) > 1 else "".join(suffixes[-1:])
+    writers = ", ".join(sorted(MESSAGE_WRITERS))
+    if out.is_dir():
+        raise ValueError(f"{out} is a directory; give a file name ending in one of {writers}")
+    if kind not in MESSAGE_WRITERS:
+        what = kind or "suffix-less"
+        raise ValueError(f"{out}: python-can writes no {what} file; give one of {writers} (.gz compresses)")
+
+
+def _replay(args: argparse.Namespace, messages: list[can.Message]) -> str:
+    """Send ``messages`` as ``args`` asks (rate, bus, loop); the summary line of the last pass."""
+    frames = list(scaled(messages, args.rate))
+    try:
+        bus = open_bus(args.interface, args.channel, args.bitrate)
+    except BusError as exc:
+        raise ValueError(f"--{exc}") from None
     if bus is None:
-        raise ValueError("replay needs a bus (--interface must not be 'none')")
+        raise ValueError(f"--interface {args.interface!r}: replay needs a bus; give a python-can interface")
+    shown = False
 
     def report(frames: int, elapsed: float) -> None:
+        nonlocal shown
+        shown = True
         print(f"\r{frames} frames, {elapsed:.1f} s", end="", file=sys.stderr, flush=True)
 
     try:
         while True:
             summary = replay(bus, frames, report)
-            print(file=sys.stderr)
+            if shown:
+                print(file=sys.stderr)
             print(summary.text())
             if not args.loop:
-                return 0
-    except KeyboardInterrupt:
-        return 130
+                return summary.text()
     finally:
         bus.shutdown()
 
@@ -185,6 +251,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return run(args)
     except ValueError as exc:
         parser.error(str(exc))
+    except KeyboardInterrupt:  # the end of a --loop
+        return 130
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ import pytest
 from eaxle_can.bridge_node import BridgeNode
 from eaxle_can.codec import FrameCodec
 from eaxle_can.dbc import BRIDGE_NODE, BusSpec
-from eaxle_can.replay import ReplaySummary, bag_frames, export, main, replay, scaled
+from eaxle_can.replay import ReplaySummary, export, main, read_frames, replay, scaled
 from eaxle_runtime.graph import Graph
 from eaxle_runtime.host import Host
 from eaxle_runtime.interface import AXLE_CMD
@@ -54,7 +54,7 @@ def run_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def test_the_bag_holds_every_frame_with_its_timing(run_bag: Path, bus: BusSpec) -> None:
-    frames = list(bag_frames(run_bag))
+    frames = read_frames(run_bag).messages
     assert len(frames) == sum(round(RUN / f.cycle_time) for f in bus.sent_by(BRIDGE_NODE))
     left = [m for m in frames if m.arbitration_id == bus.frame("MotorSetpointsLeft").frame_id]
     assert [round(m.timestamp, 6) for m in left[:3]] == [0.001, 0.002, 0.003]
@@ -66,8 +66,8 @@ def test_the_bag_holds_every_frame_with_its_timing(run_bag: Path, bus: BusSpec) 
 @pytest.mark.parametrize("suffix", [".log", ".asc", ".blf"])
 def test_export_writes_what_python_can_reads_back(run_bag: Path, tmp_path: Path, suffix: str) -> None:
     out = tmp_path / f"run{suffix}"
-    assert export(run_bag, out) > 0
-    expected = list(bag_frames(run_bag))
+    assert export(read_frames(run_bag).messages, out) > 0
+    expected = read_frames(run_bag).messages
     back = list(can.LogReader(str(out)))
     assert [(m.arbitration_id, bytes(m.data)) for m in back] == [(m.arbitration_id, bytes(m.data)) for m in expected]
     assert [round(m.timestamp - back[0].timestamp, 5) for m in back] == [
@@ -79,14 +79,14 @@ def test_replay_sends_every_frame_in_order(run_bag: Path) -> None:
     tx = can.Bus(interface="virtual", channel="eaxle-replay-test")
     rx = can.Bus(interface="virtual", channel="eaxle-replay-test")
     try:
-        summary = replay(tx, scaled(bag_frames(run_bag), 5.0))
+        summary = replay(tx, scaled(read_frames(run_bag).messages, 5.0))
         received = []
         while (msg := rx.recv(timeout=0.0)) is not None:
             received.append((msg.arbitration_id, bytes(msg.data)))
     finally:
         tx.shutdown()
         rx.shutdown()
-    expected = [(m.arbitration_id, bytes(m.data)) for m in bag_frames(run_bag)]
+    expected = [(m.arbitration_id, bytes(m.data)) for m in read_frames(run_bag).messages]
     assert received == expected
     assert summary.frames == len(expected) and len(summary.errors) == len(expected)
 
@@ -114,13 +114,13 @@ def test_a_bag_without_frames_is_an_error(tmp_path: Path) -> None:
         string = g.types.store.types["std_msgs/msg/String"]  # a type the graph's nodes do not use
         g.publish("/other", string(data="x"))
     with pytest.raises(ValueError, match="no can_msgs/msg/Frame"):
-        list(bag_frames(bag))
+        read_frames(bag)
 
 
 @pytest.mark.skipif(shutil.which("log2asc") is None, reason="can-utils' log2asc is not installed (Debian: can-utils)")
 def test_can_utils_log2asc_converts_the_candump_log(run_bag: Path, tmp_path: Path) -> None:
     log, asc = tmp_path / "run.log", tmp_path / "run.asc"
-    export(run_bag, log)
+    export(read_frames(run_bag).messages, log)
     subprocess.run(["log2asc", "-I", str(log), "-O", str(asc), "vcan0"], check=True)
     back = [(m.arbitration_id, bytes(m.data)) for m in can.LogReader(str(asc))]
-    assert back == [(m.arbitration_id, bytes(m.data)) for m in bag_frames(run_bag)]
+    assert back == [(m.arbitration_id, bytes(m.data)) for m in read_frames(run_bag).messages]

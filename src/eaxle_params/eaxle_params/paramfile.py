@@ -13,6 +13,10 @@ The format is the one ``ros2 run … --ros-args --params-file`` reads::
 
 Nested maps become dotted names (``axle.motor.t_max``). Entries that match a node apply in file
 order, later files after earlier ones, ``--set`` overrides last, as in ROS 2.
+
+A file is refused, naming it (and the line where there is one), when it is not UTF-8 text, not
+YAML, holds no parameters at all (empty, or only comments), is not a map of node names to
+``ros__parameters`` maps, or repeats a key in one map (YAML would keep the last one silently).
 """
 
 from __future__ import annotations
@@ -75,7 +79,12 @@ def _flatten(tree: Mapping[str, Any], prefix: str, out: dict[str, Any], where: s
             out[name] = value
 
 
-def _node_matches(pattern: str, node: str) -> bool:
+def is_wildcard(pattern: str) -> bool:
+    """True for an entry that names no single node (``/**``, ``/*``, ``sim*``)."""
+    return "*" in pattern
+
+
+def matches(pattern: str, node: str) -> bool:
     """ROS 2 node-name matching: exact (leading slash optional), ``/**`` and ``*`` wildcards."""
     pat = pattern if pattern.startswith("/") else "/" + pattern
     full = node if node.startswith("/") else "/" + node
@@ -88,25 +97,67 @@ def _node_matches(pattern: str, node: str) -> bool:
 
 def _names_node(pattern: str, node: str) -> bool:
     """True when ``pattern`` is the node's own name, not a wildcard."""
-    return "*" not in pattern and _node_matches(pattern, node)
+    return not is_wildcard(pattern) and matches(pattern, node)
+
+
+class _DuplicateKey(yaml.constructor.ConstructorError):
+    """A key repeated in one YAML map."""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key repeated in one map (ROS 2's parser keeps either silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise _DuplicateKey(
+                    None, None, f"duplicate key {key!r} (first on line {seen[key]})", key_node.start_mark
+                )
+            seen[key] = line
+        return super().construct_mapping(node, deep=deep)
+
+
+def _load(path: Path) -> Any:
+    """The YAML document of ``path``, every way it can be unreadable turned into one ParameterError."""
+    where = str(path)
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ParameterError(f"{where}: cannot read parameter file ({exc.strerror})") from exc
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise ParameterError(
+            f"{where}:{line}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start}); "
+            "a parameter file is UTF-8 YAML"
+        ) from None
+    try:
+        return yaml.load(text, Loader=_UniqueKeyLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        at = f":{mark.line + 1}" if mark is not None else ""
+        what = "" if isinstance(exc, _DuplicateKey) else "not valid YAML: "
+        raise ParameterError(f"{where}{at}: {what}{exc.problem}") from None
+    except yaml.reader.ReaderError as exc:  # a character YAML does not allow (NUL, other controls)
+        line = text[: exc.position].count("\n") + 1
+        raise ParameterError(
+            f"{where}:{line}: not valid YAML: character U+{exc.character:04X} is not allowed in YAML text"
+        ) from None
 
 
 def read(path: str | Path) -> list[tuple[str, dict[str, Any]]]:
     """The (node pattern, flat values) entries of a parameter file, in file order."""
     path = Path(path)
     where = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ParameterError(f"{where}: cannot read parameter file ({exc.strerror})") from exc
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        line = f":{mark.line + 1}" if mark is not None else ""
-        raise ParameterError(f"{where}{line}: not valid YAML: {exc.problem}") from exc
+    doc = _load(path)
     if doc is None:
-        return []
+        raise ParameterError(f"{where}: no parameters in it (the file is empty or only comments)")
     if not isinstance(doc, Mapping):
         raise ParameterError(f"{where}: a parameter file maps node names to '{ROS_PARAMETERS}'")
     entries: list[tuple[str, dict[str, Any]]] = []
@@ -127,7 +178,7 @@ def for_node(node: str, files: Iterable[str | Path]) -> ParamSet:
     merged = ParamSet()
     for path in files:
         for pattern, flat in read(path):
-            if _node_matches(pattern, node):
+            if matches(pattern, node):
                 merged.update(flat, str(path), explicit=_names_node(pattern, node))
     return merged
 

@@ -207,6 +207,11 @@ class HostBase(abc.ABC):
         """Every parameter value this node was given (defaults, files, overrides), flat."""
         return dict(self._params.values)
 
+    @property
+    def declared(self) -> frozenset[str]:
+        """The names of the parameters the node declared (every schema it asked for)."""
+        return frozenset(self._consumed)
+
     def parameters(self, schema: type[T], prefix: str = "") -> T:
         values: dict[str, Any] = {}
         sources: dict[str, str] = {}

@@ -110,7 +110,13 @@ class McapWriter:
         self.end_time: int | None = None
         self._closed = False
         self._syncer = _Syncer(self._fd) if sync else None
-        self._write(MAGIC + record(OP_HEADER, string(profile) + string(library)))
+        try:
+            self._write(MAGIC + record(OP_HEADER, string(profile) + string(library)))
+        except OSError:  # a full or failing disk: leave no descriptor or thread behind
+            if self._syncer is not None:
+                self._syncer.close()
+            os.close(self._fd)
+            raise
 
     def _write(self, data: bytes) -> int:
         """Append ``data``; the file offset where it starts."""

@@ -125,9 +125,11 @@ class Recorder:
         """Make ``path`` an empty folder: created, found empty, or an old bag replaced with ``overwrite``."""
         if self.path.is_dir() and not any(self.path.iterdir()):
             return
+        if self.path.exists() and not self.path.is_dir():
+            raise RecorderError(f"{self.path} is not a folder (a regular file); give a new or empty folder for the bag")
         if self.path.exists():
             if not overwrite:
-                raise RecorderError(f"{self.path} exists; refusing to overwrite it (use overwrite / --overwrite)")
+                raise RecorderError(f"{self.path} exists and is not empty; refusing to overwrite it (use --overwrite)")
             bag = (self.path / "metadata.yaml").exists() or (self.path / f"{self.path.name}.mcap").exists()
             if not (self.path.is_dir() and bag):
                 raise RecorderError(f"{self.path} exists and is not a rosbag2 bag folder; not deleting it")
