@@ -11,10 +11,6 @@ from eaxle_analysis.metrics import RunMetrics
 from eaxle_bringup import scenarios
 from eaxle_bringup.closedloop import RunConfig, build
 
-#: wall-clock solve times would make two identical runs differ (TvStatus.solve_time)
-DETERMINISTIC = {"allocator.report_solve_time": False}
-
-
 @dataclasses.dataclass
 class Runs:
     """Runs of the closed loop under ``root``, each made once, with their metrics."""
@@ -45,7 +41,7 @@ class Runs:
 def record(path: Path, scenario: str, mode: str, clutch: str | None = None, **overrides: Any) -> Path:
     """Run ``scenario`` embedded in ``mode`` and record it into ``path``."""
     cfg = RunConfig(scenario=scenarios.resolve(scenario), mode=mode, clutch=clutch, record=path,
-                    overrides={**DETERMINISTIC, **overrides})  # fmt: skip
+                    overrides=overrides)  # fmt: skip
     graph, _ = build(cfg)
     with graph:
         graph.run()

@@ -14,14 +14,11 @@ from eaxle_bringup.closedloop import RunConfig, build
 from eaxle_runtime.interface import AXLE_CMD, CAN_FEEDBACK, CAN_RX, ECU_AXLE_CMD
 from eaxle_runtime.msgs import message_types
 
-from .closedloop import DETERMINISTIC
-
 TYPES = message_types()
 
 
 def via_can(path: Path, scenario: str, mode: str, clutch: str | None = None) -> Path:
-    cfg = RunConfig(scenario=scenarios.resolve(scenario), mode=mode, clutch=clutch, record=path, via_can=True,
-                    overrides=DETERMINISTIC)  # fmt: skip
+    cfg = RunConfig(scenario=scenarios.resolve(scenario), mode=mode, clutch=clutch, record=path, via_can=True)
     graph, _ = build(cfg)
     with graph:
         graph.run()

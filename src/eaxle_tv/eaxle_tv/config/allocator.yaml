@@ -40,4 +40,4 @@ allocator:
       lock_sync_slip: 15.0        # rad/s |Δω_c| synchronous enough to lock at F_N,max: the supervisor's lock_slip_max
     safe_torque_ramp: 210.0       # N·m/s per motor in MODE_SAFE: 21 N·m to zero in 0.1 s
     mode_timeout: 0.1             # s, 10 missed ModeStates (100 Hz) count as MODE_SAFE
-    report_solve_time: true       # false publishes solve_time = 0 so that two runs give identical bags
+    report_solve_time: false      # true publishes the allocation's wall-clock time: bags then differ run to run
