@@ -11,6 +11,7 @@ from eaxle_analysis.metrics import RunMetrics
 from eaxle_bringup import scenarios
 from eaxle_bringup.closedloop import RunConfig, build
 
+
 @dataclasses.dataclass
 class Runs:
     """Runs of the closed loop under ``root``, each made once, with their metrics."""

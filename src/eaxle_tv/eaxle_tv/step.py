@@ -50,7 +50,7 @@ class AllocatorConfig:
     clutch_command: ClutchCommandParams
     safe_torque_ramp: float = spec("N·m/s", "motor torque ramp to zero in MODE_SAFE, per motor", 1.0, 1.0e5)
     mode_timeout: float = spec("s", "no ModeState for this long counts as MODE_SAFE", 1.0e-3, 10.0)
-    report_solve_time: bool = spec("1", "publish the allocation's wall-clock time (opt-in; false: 0, bit-identical bags)")
+    report_solve_time: bool = spec("1", "publish the allocation's wall-clock time (opt-in; false: 0, identical bags)")
 
 
 class StepResult(NamedTuple):
