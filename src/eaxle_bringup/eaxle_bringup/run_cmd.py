@@ -6,6 +6,7 @@ import argparse
 import sys
 import tempfile
 import time
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -174,7 +175,14 @@ def run_and_report(args: argparse.Namespace, record: Path, keep: bool) -> int:
     print(summary_text(ev.results, ev.comparison, runs_only=True))
     if keep:
         print(f"\nbag: {record}\nmetrics: {ev.write_metrics(record / 'metrics.json')}")
-    for reason in ev.partial:  # a run asked to end inside or before its window did what was asked
+    short = window_not_reached(graph.hosts["sim"].parameter_values)
+    if short is not None and result.signal is None:
+        # a run asked to end inside or before its window did what was asked: the metrics it lacks are notes
+        print(f"eaxle run: note: {short}", file=sys.stderr)
+        for reason in (*ev.partial, *ev.errors):
+            print(f"eaxle run: note: {reason}", file=sys.stderr)
+        return 0
+    for reason in ev.partial:
         print(f"eaxle run: note: {reason}", file=sys.stderr)
     for error in ev.errors:
         print(f"eaxle run: {error}", file=sys.stderr)
@@ -182,6 +190,18 @@ def run_and_report(args: argparse.Namespace, record: Path, keep: bool) -> int:
         print(f"stopped by {result.signal}: the bag holds the run up to the signal", file=sys.stderr)
         return SIGNAL_EXIT.get(result.signal, EXIT_INTERRUPTED)
     return 1 if ev.errors else 0
+
+
+def window_not_reached(sim: Mapping[str, Any]) -> str | None:
+    """What a run whose ``scenario.duration`` ends before its evaluation window ends misses, or None."""
+    duration = float(sim.get("scenario.duration", 0.0))
+    start, end = float(sim.get("scenario.eval_start", 0.0)), float(sim.get("scenario.eval_end", 0.0))
+    if not (end > start and 0.0 < duration < end):
+        return None
+    return (
+        f"the run ends at t = {duration:g} s, before the end of its evaluation window t ∈ [{start:g}, {end:g}] s "
+        "(as --duration asked): its window metrics are partial or absent; exit status 0"
+    )
 
 
 def foxglove_server(port: int) -> Any:

@@ -6,6 +6,13 @@ Each row is a command line with placeholders for prepared files: ``{f[NAME]}`` a
 ``{full}`` a folder on a full file system (a tmpfs filled up), ``{tmp}`` the row's own empty folder.
 The command runs in-process (``eaxle_bringup.cli.main``); the row passes when the exit status is
 the one given, stderr is exactly one line, it holds every fragment given and no ``Traceback``.
+A few rows run again as real processes of the ``eaxle`` console script, and Ctrl-C is sent to
+``eaxle run`` at several points of its start-up.
+
+What the file-system rows simulate: ``{ro}`` is a read-only tmpfs and ``{full}`` a 256 kB tmpfs
+filled up before the run (real ``EROFS`` and ``ENOSPC`` from the kernel); mounting needs root, so
+elsewhere ``{full}`` rows skip and ``{ro}`` is a mode-555 folder (which root could still write).
+Stdout into ``/dev/full`` (``ENOSPC`` on every write, no mount needed) runs everywhere.
 """
 
 from __future__ import annotations
@@ -15,7 +22,10 @@ import dataclasses
 import os
 import shlex
 import shutil
+import signal
 import subprocess
+import sys
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -521,3 +531,91 @@ def test_bad_input_is_one_line(
 def test_enough_rows() -> None:
     assert len(ROWS) >= 100
     assert len({r.argv for r in ROWS}) == len(ROWS)
+    assert len(PROCESS_ROWS) == 12  # each named row exists
+
+
+#: the ``eaxle`` console script of this environment (or the same entry point through the interpreter)
+_SCRIPT = Path(sys.executable).with_name("eaxle")
+_VIA_PYTHON = [sys.executable, "-c", "import sys; from eaxle_bringup.cli import main; sys.exit(main())"]
+ENTRY = [str(_SCRIPT)] if _SCRIPT.exists() else _VIA_PYTHON
+#: rows run as real processes: one or two of each command and kind
+PROCESS_ROWS = [
+    row
+    for row in ROWS
+    if row.argv
+    in {
+        "run {f[binary]}",
+        "run {f[dupkey]}",
+        RUN + " --set nonode.x=1.0",
+        "run scenario1_split_mu --mode 2A --set supervisor.forced_mode=2B",
+        "design --teeth ''",
+        SEARCH + " --count -5",
+        "design search --lambda nan --iw 11.5",
+        "analyze {random} --out {tmp}/a --quiet",
+        "can export {cut} {tmp}/x.log",
+        REPLAY + " --interface nosuch",
+        "graph {f[empty]}",
+        "no_such_command",
+    }
+]
+
+
+@pytest.mark.parametrize("row", PROCESS_ROWS, ids=str)
+def test_bad_input_as_a_process(row: Bad, places: dict[str, Any], tmp_path: Path) -> None:
+    subst = {**places, "tmp": tmp_path}
+    argv = [a.format(**subst) for a in shlex.split(row.argv)]
+    done = subprocess.run([*ENTRY, *argv], capture_output=True, text=True, timeout=300, check=False)
+    assert "Traceback" not in done.stderr, done.stderr
+    line = one_line(done.stderr)
+    assert done.returncode == row.status, line
+    for fragment in row.says:
+        assert fragment.format(**subst) in line, line
+
+
+def test_a_full_disk_on_stdout_is_one_line() -> None:
+    """``eaxle design --json > /dev/full``: every write fails with ENOSPC."""
+    with open("/dev/full", "w") as full:
+        done = subprocess.run([*ENTRY, "design", "--json"], stdout=full, stderr=subprocess.PIPE, text=True, timeout=300)
+    assert done.returncode == 2
+    assert one_line(done.stderr) == "eaxle design: error: No space left on device"
+
+
+@pytest.mark.parametrize("delay", [0.5, 1.5, 3.0])
+def test_ctrl_c_during_start_up(tmp_path: Path, delay: float) -> None:
+    """SIGINT ``delay`` s after the start: exit 130, no traceback, the bag folder absent or a whole bag.
+
+    The delays start after the interpreter's own start-up (≈0.1 s: site, the standard library),
+    where a Ctrl-C is Python's; from the first line of the ``eaxle`` CLI on it is handled.
+    """
+    bag = tmp_path / "bag"
+    proc = subprocess.Popen(
+        [*ENTRY, "run", "scenario2_80kmh_5deg", "--record", str(bag)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=300)
+    assert "Traceback" not in err, err
+    assert proc.returncode == 130, err
+    last = err.replace("\r", "\n").strip().splitlines()[-1]
+    # before the arguments are parsed the command has no name yet (its modules are still loading)
+    assert last in ("eaxle: interrupted", "eaxle run: interrupted") or last.startswith("stopped by SIGINT"), err
+    assert not bag.exists() or (bag / "metadata.yaml").exists()
+
+
+def test_ctrl_c_while_the_graph_is_built_leaves_no_bag(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A KeyboardInterrupt after the recorder and the nodes were made: one line, 130, the new folder gone."""
+    from eaxle_bringup import paramcheck
+
+    def interrupt(*_: Any) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(paramcheck, "check_wildcards", interrupt)
+    bag = tmp_path / "bag"
+    assert main(["run", "scenario1_split_mu", "--record", str(bag)]) == 130
+    assert one_line(capsys.readouterr().err) == "eaxle run: interrupted"
+    assert not bag.exists()
