@@ -35,14 +35,13 @@ class Terminated(BaseException):
 
 
 def user_errors() -> tuple[type[Exception], ...]:
-    """What the CLI reports as one line: bad options, parameters, files, buses; the file system's refusals."""
-    from eaxle_can.bus import BusError
+    """What the CLI reports as one line: bad options, parameters (a bus that cannot open), files; OSErrors."""
     from eaxle_model.gears import GearError
     from eaxle_params.schema import ParameterError
     from eaxle_runtime.bagrecover import RecoverError
     from eaxle_runtime.recorder import RecorderError
 
-    return (UserError, ParameterError, GearError, RecorderError, RecoverError, BusError, OSError)
+    return (UserError, ParameterError, GearError, RecorderError, RecoverError, OSError)
 
 
 def message(exc: BaseException) -> str:

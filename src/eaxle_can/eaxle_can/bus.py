@@ -11,7 +11,7 @@ from typing import Any
 
 import can
 
-from eaxle_params.schema import schema, spec
+from eaxle_params.schema import ParameterError, schema, spec
 
 #: The ``interface`` value that opens no bus.
 NO_BUS = "none"
@@ -30,8 +30,12 @@ class BusParams:
     dbc: str = spec("", "DBC file; empty: the shipped eaxle.dbc")
 
 
-class BusError(Exception):
-    """A bus cannot be opened: an interface python-can does not know, or one the system cannot open."""
+class BusError(ParameterError):
+    """A bus cannot be opened: an interface python-can does not know, or one the system cannot open.
+
+    A :class:`ParameterError` (the interface and channel are parameters), so that the hosts and
+    the CLI report it as one line like any bad parameter.
+    """
 
 
 def open_bus(interface: str, channel: str, bitrate: int) -> can.BusABC | None:

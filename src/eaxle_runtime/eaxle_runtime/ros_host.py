@@ -268,9 +268,9 @@ def main(node_cls: type[NodeClass], clock_source: bool = False, argv: Sequence[s
     if clock_source:
         defaults.append(package_file("eaxle_runtime", "config/clock_source.yaml"))
     files, given = parameter_arguments(args)
-    params = resolve_parameters(node_cls, str(node.get_name()), files, given, "--ros-args -p", defaults=defaults)
     instance: Any = None
     try:
+        params = resolve_parameters(node_cls, str(node.get_name()), files, given, "--ros-args -p", defaults=defaults)
         try:
             from rclpy.experimental import EventsExecutor
 
@@ -289,8 +289,8 @@ def main(node_cls: type[NodeClass], clock_source: bool = False, argv: Sequence[s
                 executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ParameterError as exc:
-        node.get_logger().error(str(exc))
+    except (ParameterError, OSError) as exc:  # bad parameters, a bus that cannot open: one log line, status 2
+        node.get_logger().error(" ".join(str(exc).split()))
         return 2
     finally:
         if instance is not None:
