@@ -26,7 +26,7 @@ from eaxle_can.bus import message
 from eaxle_can.dbc import BRIDGE_NODE, load_bus, load_database
 from eaxle_can.emulator import EMULATED_NODES
 from eaxle_can.receiver import Receiver
-from eaxle_can.replay import bag_frames, replay
+from eaxle_can.replay import read_frames, replay
 from eaxle_can.setpoints import CLUTCH_SETPOINTS, MOTOR_SETPOINTS, AxleSetpoint, setpoint_signals
 from eaxle_can.transmitter import Transmitter
 from eaxle_runtime.graph import Graph
@@ -166,7 +166,7 @@ def replay_timing() -> None:
             g.run(until=REPLAY_RUN)
         out = can.Bus(interface="virtual", channel="bench_can_replay")
         try:
-            summary = replay(out, list(bag_frames(bag)))
+            summary = replay(out, read_frames(bag).messages)
         finally:
             out.shutdown()
     figure("can_replay_frames_per_s", summary.frames / summary.duration, "frames/s")

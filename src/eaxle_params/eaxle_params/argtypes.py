@@ -10,6 +10,14 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from typing import TypeVar
+
+N = TypeVar("N", int, float)
+
+
+def _a(word: str) -> str:
+    """The indefinite article of ``word``."""
+    return "an" if word[0] in "aeiou" else "a"
 
 
 def _allowed(kind: str, above: float | None, at_least: float | None, at_most: float | None) -> str:
@@ -18,54 +26,41 @@ def _allowed(kind: str, above: float | None, at_least: float | None, at_most: fl
         return f"a positive {kind}"
     bounds = (("> ", above), ("≥ ", at_least), ("≤ ", at_most))
     parts = [f"{sign}{value:g}" for sign, value in bounds if value is not None]
-    article = "an" if kind[0] in "aeiou" else "a"
-    return " ".join([article, kind, " and ".join(parts)]).rstrip()
+    return " ".join([_a(kind), kind, " and ".join(parts)]).rstrip()
 
 
-def _check(value: float, text: str, kind: str, above: float | None, at_least: float | None,
-           at_most: float | None) -> None:  # fmt: skip
-    if (
-        (above is not None and not value > above)
-        or (at_least is not None and not value >= at_least)
-        or (at_most is not None and not value <= at_most)
-    ):
-        raise argparse.ArgumentTypeError(f"{text!r} is out of range; give {_allowed(kind, above, at_least, at_most)}")
+def _number(
+    convert: Callable[[str], N], kind: str, above: float | None, at_least: float | None, at_most: float | None
+) -> Callable[[str], N]:
+    """The ``type=`` callable: ``convert`` the text, refuse what is not finite or out of range."""
+    allowed = _allowed(kind, above, at_least, at_most)
+
+    def parse(text: str) -> N:
+        try:
+            value = convert(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {_a(kind)} {kind}; give {allowed}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{text!r} is not a finite {kind}; give {allowed}")
+        if (
+            (above is not None and not value > above)
+            or (at_least is not None and not value >= at_least)
+            or (at_most is not None and not value <= at_most)
+        ):
+            raise argparse.ArgumentTypeError(f"{text!r} is out of range; give {allowed}")
+        return value
+
+    return parse
 
 
 def real(above: float | None = None, at_least: float | None = None) -> Callable[[str], float]:
     """A finite float, optionally ``> above`` or ``≥ at_least``."""
-
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{text!r} is not a number; give {_allowed('number', above, at_least, None)}"
-            ) from None
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(
-                f"{text!r} is not a finite number; give {_allowed('number', above, at_least, None)}"
-            )
-        _check(value, text, "number", above, at_least, None)
-        return value
-
-    return parse
+    return _number(float, "number", above, at_least, None)
 
 
 def integer(above: int | None = None, at_least: int | None = None, at_most: int | None = None) -> Callable[[str], int]:
     """An integer, optionally ``> above``, ``≥ at_least`` and ``≤ at_most``."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{text!r} is not an integer; give {_allowed('integer', above, at_least, at_most)}"
-            ) from None
-        _check(value, text, "integer", above, at_least, at_most)
-        return value
-
-    return parse
+    return _number(int, "integer", above, at_least, at_most)
 
 
 #: a positive finite number (a rate, a duration, a tolerance, a timeout)
