@@ -85,12 +85,30 @@ def main(argv: Sequence[str] | None = None) -> int:
         except KeyboardInterrupt:
             print(f"{name}: interrupted", file=sys.stderr)
             return EXIT_INTERRUPTED
+        except Exception as exc:
+            # Ctrl-C inside a compiled module's import comes out as an ImportError caused by it
+            if not _caused_by(exc, KeyboardInterrupt):
+                raise
+            print(f"{name}: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
         except Terminated:
             print(f"{name}: terminated", file=sys.stderr)
             return EXIT_TERMINATED
         except BrokenPipeError:  # output piped into head & co.
             sys.stderr.close()
             return 0
+
+
+def _caused_by(exc: BaseException, kind: type[BaseException]) -> bool:
+    """True when ``exc`` or an exception it was raised from or during (its chain) is a ``kind``."""
+    seen: set[int] = set()
+    at: BaseException | None = exc
+    while at is not None and id(at) not in seen:
+        if isinstance(at, kind):
+            return True
+        seen.add(id(at))
+        at = at.__cause__ or at.__context__
+    return False
 
 
 if __name__ == "__main__":

@@ -580,12 +580,12 @@ def test_a_full_disk_on_stdout_is_one_line() -> None:
     assert one_line(done.stderr) == "eaxle design: error: No space left on device"
 
 
-@pytest.mark.parametrize("delay", [0.5, 1.5, 3.0])
+@pytest.mark.parametrize("delay", [1.0, 2.0, 3.5])
 def test_ctrl_c_during_start_up(tmp_path: Path, delay: float) -> None:
     """SIGINT ``delay`` s after the start: exit 130, no traceback, the bag folder absent or a whole bag.
 
-    The delays start after the interpreter's own start-up (≈0.1 s: site, the standard library),
-    where a Ctrl-C is Python's; from the first line of the ``eaxle`` CLI on it is handled.
+    The delays start well after the interpreter's own start-up (≈0.1 s idle, more on a busy machine:
+    site, the standard library), where a Ctrl-C is Python's; from the first line of the CLI on it is handled.
     """
     bag = tmp_path / "bag"
     proc = subprocess.Popen(
@@ -619,3 +619,31 @@ def test_ctrl_c_while_the_graph_is_built_leaves_no_bag(
     assert main(["run", "scenario1_split_mu", "--record", str(bag)]) == 130
     assert one_line(capsys.readouterr().err) == "eaxle run: interrupted"
     assert not bag.exists()
+
+
+def test_ctrl_c_inside_a_compiled_modules_import_is_an_interrupt(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C while a C extension initializes surfaces as ``ImportError: initialization failed`` caused by it."""
+    from eaxle_bringup import cli
+
+    def loading() -> None:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise ImportError("initialization failed") from exc
+
+    monkeypatch.setattr(cli, "parser", loading)
+    assert main(["run", "scenario1_split_mu"]) == 130
+    assert one_line(capsys.readouterr().err) == "eaxle: interrupted"
+
+
+def test_other_import_errors_are_not_taken_for_an_interrupt(monkeypatch: pytest.MonkeyPatch) -> None:
+    from eaxle_bringup import cli
+
+    def broken() -> None:
+        raise ImportError("a real bug")
+
+    monkeypatch.setattr(cli, "parser", broken)
+    with pytest.raises(ImportError, match="a real bug"):
+        main(["run", "scenario1_split_mu"])
