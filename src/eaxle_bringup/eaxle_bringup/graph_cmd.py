@@ -11,7 +11,9 @@ import yaml
 
 from eaxle_bringup import rosgraph, scenarios
 from eaxle_bringup.closedloop import MODES, RunConfig, build
+from eaxle_bringup.errors import writing
 from eaxle_bringup.run_cmd import overrides
+from eaxle_params import argtypes
 from eaxle_runtime.graph import Graph
 from eaxle_runtime.interface import TOPICS
 
@@ -53,12 +55,14 @@ def add_parser(sub: Any) -> None:
                    help="ROS: nodes, every node its own process (default); controller, the supervisor, allocator and "
                         "bridge in one `ros2 run eaxle_bringup controller` process beside the plant")  # fmt: skip
     p.add_argument("--out", type=Path, default=Path("out/ros"), help="where --ros puts the bag, logs, params")
-    p.add_argument("--mode", default="auto", choices=MODES, help="as for eaxle run")
+    p.add_argument("--mode", choices=MODES, help="as for eaxle run")
     p.add_argument("--clutch", choices=("C1", "C2"), help="as for eaxle run")
     p.add_argument("--params", metavar="FILE", type=Path, action="append", default=[], help="as for eaxle run")
     p.add_argument("--set", metavar="NODE.PARAM=VALUE", action="append", default=[], dest="overrides",
                    help="as for eaxle run")  # fmt: skip
-    p.add_argument("--timeout", type=float, default=600.0, help="wall seconds before --ros gives up (default 600)")
+    p.add_argument(
+        "--timeout", type=argtypes.positive, default=600.0, help="wall seconds before --ros gives up (default 600)"
+    )
     p.set_defaults(handler=run)
 
 
@@ -73,11 +77,12 @@ def run(args: argparse.Namespace) -> int:
         via_can=args.via_can,
     )
     if args.prepare is not None:
-        prepared = rosgraph.prepare(
-            cfg, args.prepare, realtime=args.realtime, record=not args.no_record, layout=args.layout
-        )
         launch = args.prepare / "launch.yaml"
-        launch.write_text(yaml.safe_dump(prepared.launch_info(), sort_keys=False))
+        with writing(args.prepare):
+            prepared = rosgraph.prepare(
+                cfg, args.prepare, realtime=args.realtime, record=not args.no_record, layout=args.layout
+            )
+            launch.write_text(yaml.safe_dump(prepared.launch_info(), sort_keys=False))
         print(launch)
         return 0
     if not args.ros:

@@ -7,18 +7,17 @@ import dataclasses
 import sys
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
 from eaxle_analysis.analyze import Evaluation, evaluate_runs
 from eaxle_analysis.report import summary_text
 from eaxle_bringup import scenarios
-from eaxle_bringup.closedloop import MODES, RunConfig, build
+from eaxle_bringup.closedloop import MODES, RunConfig, build, forcing
 from eaxle_bringup.errors import EXIT_INTERRUPTED, SIGNAL_EXIT, UserError
-from eaxle_params import paramfile
-from eaxle_params.schema import ParameterError
-from eaxle_runtime.graph import RunResult
+from eaxle_params import argtypes, paramfile
+from eaxle_runtime.graph import Graph, RunResult
 from eaxle_runtime.recorder import Recorder
 
 if TYPE_CHECKING:
@@ -44,14 +43,15 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--list", action="store_true", help="list the shipped scenarios and exit")
     p.add_argument(
         "--mode",
-        default="auto",
         choices=MODES,
-        help="auto: the supervisor decides; 1, 2A, 2B, 3: force that mode (the paper's comparisons)",
+        help="auto: the supervisor decides; 1, 2A, 2B, 3: force that mode (the paper's comparisons); "
+        "unset: supervisor.forced_mode decides (auto unless a --params file or --set forces one)",
     )
     p.add_argument(
         "--clutch",
         choices=("C1", "C2"),
-        help="the clutch of a forced 2A/2B (C1 couples d_L–o_R: helps a left turn, aggregates left)",
+        help="the clutch of a forced 2A/2B (C1 couples d_L–o_R: helps a left turn, aggregates left); "
+        "unset: supervisor.forced_clutch (C1)",
     )
     p.add_argument("--record", metavar="DIR", type=Path, help="write the rosbag2 bag and metrics.json into DIR")
     p.add_argument("--overwrite", action="store_true", help="replace an existing bag in DIR")
@@ -72,7 +72,13 @@ def add_parser(sub: Any) -> None:
         dest="overrides",
         help="override one parameter, e.g. --set allocator.yaw_control.kp=800.0",
     )
-    p.add_argument("--duration", type=float, metavar="S", help="simulated seconds (overrides the scenario's)")
+    p.add_argument(
+        "--duration",
+        type=argtypes.positive,
+        metavar="S",
+        help="simulated seconds, > 0 (replaces the scenario's; shorter than its evaluation window: the metrics "
+        "are marked partial, the run still succeeds)",
+    )
     p.add_argument(
         "--via-can",
         action="store_true",
@@ -81,7 +87,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--foxglove",
         nargs="?",
-        type=int,
+        type=argtypes.integer(at_least=0, at_most=65535),
         const=FOXGLOVE_PORT,
         metavar="PORT",
         help=f"live view: serve every topic on ws://127.0.0.1:PORT (default {FOXGLOVE_PORT}; 0: any free port) "
@@ -127,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"{path.stem:<28} {scenarios.describe(path)}")
         return 0
     if not args.scenario:
-        raise ParameterError("give a scenario (eaxle run --list shows them)")
+        raise UserError("give a SCENARIO: a shipped scenario's name (eaxle run --list shows them) or a scenario file")
     with tempfile.TemporaryDirectory(prefix="eaxle-run-") as tmp:
         # every run records: the metrics come from the bag, as `eaxle analyze` computes them
         record = args.record if args.record is not None else Path(tmp) / "bag"
@@ -147,12 +153,12 @@ class Outcome:
 def closed_loop(
     cfg: RunConfig,
     realtime: bool = False,
-    progress: Callable[[float | None], Callable[[float, float], None]] | None = None,
+    progress: Callable[[Graph, float | None], Callable[[float, float], None]] | None = None,
     live: FoxgloveLive | None = None,
 ) -> Outcome:
     """Run ``cfg``'s closed loop into its bag (``cfg.record``) and evaluate the bag.
 
-    ``progress(duration)`` is called once the graph is built and returns the per-step progress
+    ``progress(graph, duration)`` is called once the graph is built and returns the per-step progress
     callback (``duration``: the scenario's simulated seconds, None when unbounded). With ``live``
     the run's topics are also served to Foxglove, and the run starts once a client subscribed.
     """
@@ -160,7 +166,7 @@ def closed_loop(
         raise ValueError("closed_loop needs cfg.record: the metrics come from the bag")
     graph, recorder = build(cfg)
     duration = float(graph.hosts["sim"].parameter_values.get("scenario.duration", 0.0)) or None
-    tick = progress(duration) if progress is not None else None
+    tick = progress(graph, duration) if progress is not None else None
     if live is not None:
         live.attach(graph)
     with graph:
@@ -187,10 +193,15 @@ def run_and_report(args: argparse.Namespace, record: Path, keep: bool) -> int:
     )
     live = None if args.foxglove is None else foxglove_server(args.foxglove)
     progress = Progress(sys.stderr, None)
+    short: list[str] = []
 
-    def start(duration: float | None) -> Progress:
-        mode = cfg.mode + (f" ({cfg.clutch})" if cfg.clutch else "")
+    def start(graph: Graph, duration: float | None) -> Progress:
+        for note in cfg.notes():
+            print(f"eaxle run: note: {note}", file=sys.stderr)
+        mode, clutch = forcing(graph)
+        mode += f" ({clutch})" if clutch else ""
         print(f"eaxle run {cfg.scenario.stem}: mode {mode}{', via CAN' if cfg.via_can else ''}", file=sys.stderr)
+        short.extend(filter(None, [window_not_reached(graph.hosts["sim"].parameter_values)]))
         if live is not None:
             print(f"foxglove: {live.url} (open it in Foxglove; waiting for a client)", file=sys.stderr, flush=True)
         progress.duration = duration
@@ -205,10 +216,32 @@ def run_and_report(args: argparse.Namespace, record: Path, keep: bool) -> int:
     print(summary_text(ev.results, ev.comparison, runs_only=True))
     if keep:
         print(f"\nbag: {record}\nmetrics: {ev.write_metrics(record / 'metrics.json')}")
+    if short and result.signal is None:
+        # a run asked to end inside or before its window did what was asked: the metrics it lacks are notes
+        print(f"eaxle run: note: {short[0]}", file=sys.stderr)
+        for reason in (*ev.partial, *ev.errors):
+            print(f"eaxle run: note: {reason}", file=sys.stderr)
+        return 0
+    for reason in ev.partial:
+        print(f"eaxle run: note: {reason}", file=sys.stderr)
+    for error in ev.errors:
+        print(f"eaxle run: {error}", file=sys.stderr)
     if result.signal is not None:
         print(f"stopped by {result.signal}: the bag holds the run up to the signal", file=sys.stderr)
         return SIGNAL_EXIT.get(result.signal, EXIT_INTERRUPTED)
     return 1 if ev.errors else 0
+
+
+def window_not_reached(sim: Mapping[str, Any]) -> str | None:
+    """What a run whose ``scenario.duration`` ends before its evaluation window ends misses, or None."""
+    duration = float(sim.get("scenario.duration", 0.0))
+    start, end = float(sim.get("scenario.eval_start", 0.0)), float(sim.get("scenario.eval_end", 0.0))
+    if not (end > start and 0.0 < duration < end):
+        return None
+    return (
+        f"the run ends at t = {duration:g} s, before the end of its evaluation window t ∈ [{start:g}, {end:g}] s "
+        "(as --duration asked): its window metrics are partial or absent; exit status 0"
+    )
 
 
 def foxglove_server(port: int) -> FoxgloveLive:

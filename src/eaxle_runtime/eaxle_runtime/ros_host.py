@@ -498,8 +498,8 @@ def run(make: Callable[[Context, list[str]], Process], argv: Sequence[str] | Non
         if not signals.stop:
             proc.run(spin, signals)
         return 0
-    except ParameterError as exc:
-        print(f"{name}: error: {exc}", file=sys.stderr)
+    except (ParameterError, OSError) as exc:  # bad parameters, a bus that cannot open
+        print(f"{name}: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ExternalShutdownException:
         return 0
