@@ -1,4 +1,4 @@
-"""The paper's scenarios end to end through the embedded closed loop (issue 6 §2, DESIGN §6).
+"""The paper's scenarios end to end through the embedded closed loop (paper §5; the root README's comparison).
 
 Plant, supervisor, allocator and CAN bridge run as in ``eaxle run``; the metrics are read back
 from the recorded bags by ``eaxle_analysis``, as ``eaxle analyze`` computes them.
@@ -43,7 +43,7 @@ def test_scenario_1_split_mu_escape(runs: Runs) -> None:
 @pytest.mark.parametrize("scenario", SCENARIO_II)
 def test_scenario_2_step_steer(runs: Runs, scenario: str) -> None:
     """Mode 2A (C1, a left turn) tracks the yaw-rate reference ≥ 5× better with a larger ΔT_w."""
-    m1, m2a = runs.pair(scenario, "2A", "C1")
+    m1, m2a = runs.pair_metrics(scenario, "2A", "C1")
     w1, w2 = m1.window, m2a.window
     assert w1 is not None and w2 is not None
     assert w1.yaw_rate_error_mean_abs_deg_s >= 5.0 * w2.yaw_rate_error_mean_abs_deg_s
@@ -59,7 +59,7 @@ def coupled_modes(m: RunMetrics) -> set[tuple[str, str]]:
 
 
 def test_auto_chooses_2b_with_c1_in_scenario_1(runs: Runs) -> None:
-    """The left wheel grips: the supervisor locks C1, which aggregates torque onto it (DESIGN §3)."""
+    """The left wheel grips: the supervisor locks C1, which aggregates torque onto it (eaxle_model.statics)."""
     m = runs.metrics("scenario1_split_mu", "auto")
     assert coupled_modes(m) == {("2B", "C1")}
 

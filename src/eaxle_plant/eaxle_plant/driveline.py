@@ -28,7 +28,9 @@ For held inputs u = [T_mL, T_mR, T_rL, T_rR, T_f1, T_f2] (``layout.DRIVELINE_INP
 is linear, ẋ = A x + B u, and one step of length h is exact: x⁺ = e^{Ah} x + (∫₀ʰ e^{As} ds) B u.
 The four clutch configurations (none, C1, C2 or both sticking) each get their pair of matrices
 once, so the stiff lock coupling (≈1 kHz) and the shaft modes (≈50 Hz) are stable and exact at any
-step; only the held inputs (tire torque, slip torque, motor torque) are sampled.
+step; only the held inputs (tire torque, slip torque, motor torque) are sampled. The integrals over a
+step are as exact: ∫x ds is linear in (x, u), the dampers' dissipation a quadratic form in (x, u)
+(:func:`step_integrals`), so the plant's energy account closes to round-off.
 """
 
 from __future__ import annotations
@@ -117,3 +119,63 @@ def transition_matrices(
         phi[config] = e[:N_STATE, :N_STATE]
         gam[config] = e[:N_STATE, N_STATE:]
     return phi, gam
+
+
+
+def step_integrals(
+    r: Ratios, d: DrivelineParams, wheel_inertia: float, h: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(S, W) per configuration: the exact integrals over one step of the state and of the dissipation.
+
+    With z = [x; u] (u held), ż = M z, M = [[A, B], [0, 0]]: ∫₀ʰ x ds = S z, S the top rows of
+    ∫₀ʰ e^{Ms} ds (top-right block of expm([[M, I], [0, 0]]·h)), and the energy a damper
+    dissipates, ∫₀ʰ c (qᵀx)² ds = zᵀ W z with W = ∫₀ʰ e^{Mᵀs} Q e^{Ms} ds. W is built by doubling
+    W(2t) = W(t) + e^{Mᵀt} W(t) e^{Mt} from a step short against the lock coupling's time constant
+    (stable where Van Loan's block exponential of −Mᵀ would overflow). W[c, 0] is the shafts'
+    damping c_s(φ̇_L² + φ̇_R²) (eq. 43), W[c, 1 + j] the lock coupling's damping c_c Δω_j² of clutch j
+    while it sticks (eq. 49; zero where it slides). Shapes (4, 8, 14) and (4, 3, 14, 14).
+    """
+    kd, ko, g = r.k_d, r.k_o, r.k_g * r.k_o
+    n = N_STATE + N_INPUT
+    e = np.eye(n)
+    rates = (
+        (g * e[D.omega_ml] - e[D.omega_wl], g * e[D.omega_mr] - e[D.omega_wr]),
+        (kd * e[D.omega_ml] - ko * e[D.omega_mr],),
+        (kd * e[D.omega_mr] - ko * e[D.omega_ml],),
+    )
+    s_out = np.zeros((N_CONFIG, N_STATE, n))
+    w_out = np.zeros((N_CONFIG, 3, n, n))
+    for config in range(N_CONFIG):
+        a, b = continuous_model(r, d, wheel_inertia, bool(config & 1), bool(config & 2))
+        m = np.zeros((n, n))
+        m[:N_STATE, :N_STATE] = a
+        m[:N_STATE, N_STATE:] = b
+        big = np.zeros((2 * n, 2 * n))
+        big[:n, :n] = m * h
+        big[:n, n:] = np.eye(n) * h
+        s_out[config] = expm(big)[:N_STATE, n:]
+        coefficient = (d.shaft_damping, d.lock_damping if config & 1 else 0.0, d.lock_damping if config & 2 else 0.0)
+        for k, rows in enumerate(rates):
+            q = coefficient[k] * np.sum([np.outer(row, row) for row in rows], axis=0)
+            w_out[config, k] = _quadratic_integral(m, q, h)
+    return s_out, w_out
+
+
+def _quadratic_integral(m: NDArray[np.float64], q: NDArray[np.float64], h: float) -> NDArray[np.float64]:
+    """∫₀ʰ e^{Mᵀs} Q e^{Ms} ds by doubling from h/2^k, where Van Loan's block exponential is well conditioned."""
+    n = m.shape[0]
+    rate = max(float(np.max(np.abs(np.linalg.eigvals(m)))), 1.0 / h)
+    k = max(0, int(np.ceil(np.log2(rate * h / 0.1))))
+    t = h / 2**k
+    block = np.zeros((2 * n, 2 * n))
+    block[:n, :n] = -m.T * t
+    block[:n, n:] = q * t
+    block[n:, n:] = m * t
+    f: NDArray[np.float64] = expm(block)
+    e_t: NDArray[np.float64] = f[n:, n:]
+    w: NDArray[np.float64] = e_t.T @ f[:n, n:]
+    for _ in range(k):
+        w = w + e_t.T @ w @ e_t
+        e_t = e_t @ e_t
+    sym: NDArray[np.float64] = 0.5 * (w + w.T)
+    return sym

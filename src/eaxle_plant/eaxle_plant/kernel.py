@@ -15,26 +15,34 @@ them compiles the kernel anew (≈ 3.5 s) on the next import instead of loading 
 
 Arrays (float64, no Python objects in the loop; :mod:`eaxle_plant.plant` packs and reads them):
 the state ``x`` (:data:`eaxle_plant.layout.STATE_LAYOUT`), the parameters ``p`` (``PARAM_LAYOUT``: scalars,
-the driveline transition matrices Φ, Γ of the four clutch configurations, the μ patches), the
-outputs ``y`` (``OUTPUT_LAYOUT``: the AxleState and VehicleState fields in message order).
+the driveline's transition matrices Φ, Γ and step integrals S, W of the four clutch
+configurations, the μ patches), the outputs ``y`` (``OUTPUT_LAYOUT``: the AxleState and
+VehicleState fields in message order).
 
 One call of :func:`step` advances one plant step h = n_sub·h_sub:
 
 1. ball-ramp delay line (eq. 45), the steering geometry and the road μ per wheel, once per step;
-2. per substep (semi-implicit, fixed h_sub):
-   ball-ramp lag (eq. 44, exact), motor lag and envelope; loads from the previous tire forces;
-   tire forces from the transient deflections; body velocities; front wheels; clutch stick/slip
-   decisions; the driveline by its exact transition (stable at the lock stiffness); stick events;
-   tire deflections from the new velocities; energy accounting;
-3. pose and distance, outputs.
+2. per substep (fixed h_sub): the ball-ramp and inverter lags (eq. 44, exact; the substep holds
+   their exact means), the motor envelope; the loads from the last tire forces (:func:`loads`);
+   tires, body and wheels by Heun's method (forces at the start, a prediction of the end, forces
+   there, their mean held); the clutches' break-away test and sliding torques (eq. 46 at the
+   substep's mean slip); the driveline by its exact transition under the held torques (stable at
+   the lock stiffness), corrected exactly through Γ wherever a held torque changes; stick events
+   (:func:`_hold`); the energy account from exact integrals; the tire deflections;
+3. pose and distance, outputs: states at the end of the step, and the quantities held over each
+   substep (torques, limits, tire forces and loads, accelerations) as their means over the step.
 
-Clutch friction is a reset-integrator model (as the paper's AMESim submodel, §4.4): sliding, the
-torque is eq. 46 with the Stribeck μ_eq; when the slip reverses against the friction torque within
-a substep the clutch sticks (the members' relative speed is removed by an inelastic projection that
-conserves momentum, its kinetic-energy loss counted as slip energy) and from then on transmits the
-lock coupling of eq. 49 from ψ = 0; it breaks away when that torque exceeds the static capacity
-min(K_c μ_s F_N, T_c,max(lock)), releasing the coupling's elastic energy as slip energy. μ_s > μ_k,
-so stick–slip appears where a clutch is driven near its capacity.
+Clutch friction is a reset-integrator model (as the paper's AMESim submodel, §4.4). The lock
+coupling of eq. 49 is read as a compliance k_c (with c_c) in series with the friction interface.
+Sliding, the interface transmits eq. 46 with the Stribeck μ_eq and the compliance carries it
+(ψ = T_f/k_c); when the slip reaches zero within a substep the clutch transmits over that
+substep only the torque that brings the slip to zero at its end (bounded by the static capacity;
+the driveline's end state is linear in the held torques, so this is exact and conserves
+momentum), then sticks and transmits k_c ψ + c_c Δω, continuous in torque; it breaks away when
+that torque exceeds the static capacity min(K_c μ_s F_N, T_c,max(lock)) and slides on. μ_s > μ_k,
+so stick–slip appears where a clutch is driven near its capacity. The energy the interface
+dissipates (its torque times the slip it passes, the compliance's stored energy excluded, and the
+coupling damper's c_c Δω² while it sticks) is the clutch's slip energy (eq. 48).
 """
 
 from __future__ import annotations
@@ -50,7 +58,7 @@ from numpy.typing import NDArray
 
 from eaxle_model import envelope, friction
 from eaxle_plant.jitcache import stamp, stamped_njit
-from eaxle_plant.layout import LAYOUTS, N_INPUT, N_STATE, D, P, X, Y
+from eaxle_plant.layout import LAYOUTS, N_AUG, N_INPUT, N_STATE, D, P, U, X, Y
 
 #: The eaxle_model modules whose functions the kernel compiles in.
 COMPILED_IN = (envelope, friction)
@@ -64,6 +72,13 @@ torque_limit = _compiled(envelope.torque_limit)
 slip_torque = _compiled(friction.slip_torque)
 
 Array = NDArray[np.float64]
+#: The outputs held over each substep (torques, limits, tire forces and loads, accelerations): the
+#: kernel reports their means over the plant step, so they converge as the substeps are refined.
+MEANS = (
+    Y.motor_torque_left, Y.motor_torque_right, Y.motor_torque_limit_left, Y.motor_torque_limit_right,
+    Y.clutch_torque_c1, Y.clutch_torque_c2, Y.ax, Y.ay,
+    *(Y.normal_load + i for i in range(4)), *(Y.fx + i for i in range(4)), *(Y.fy + i for i in range(4)),
+)
 #: numba's intrinsic: a 1-D array of compile-time length n as an n-tuple (held in registers, no allocation).
 to_fixed_tuple: Callable[..., Any] = _to_fixed_tuple
 
@@ -117,19 +132,184 @@ def tire_forces(
     return f_x, f_y
 
 
+Geometry = tuple[tuple[float, float, float, float], tuple[float, float, float, float],
+                 tuple[float, float, float, float], tuple[float, float, float, float]]  # fmt: skip
+Quad = tuple[float, float, float, float]
+
+
+@_compiled
+def loads(p: Array, vx: float, fx_sum: float, fy_sum: float) -> tuple[float, float, float, float]:
+    """Normal loads (fl, fr, rl, rr): weight m g cos θ, downforce, quasi-static pitch and roll transfer."""
+    a, b, h_cg = p[P.a], p[P.b], p[P.h_cg]
+    lift = p[P.lift] * vx * vx
+    front = (p[P.gravity_z] * b - fx_sum * h_cg) / (a + b) + lift * p[P.aero_front]
+    rear = (p[P.gravity_z] * a + fx_sum * h_cg) / (a + b) + lift * (1.0 - p[P.aero_front])
+    roll = fy_sum * h_cg
+    dfz_f = p[P.roll_front] * roll / p[P.track_f]
+    dfz_r = (1.0 - p[P.roll_front]) * roll / p[P.track_r]
+    return (
+        max(0.5 * front - dfz_f, 0.0), max(0.5 * front + dfz_f, 0.0),
+        max(0.5 * rear - dfz_r, 0.0), max(0.5 * rear + dfz_r, 0.0),
+    )  # fmt: skip
+
+
+@_compiled
+def _load_friction(p: Array, mu: float, fz: float) -> float:
+    """The tire's friction at its load: μ (1 + p_D (F_z − F_z0)/F_z0), Pacejka's p_Dx2/p_Dy2 load dependence."""
+    return float(mu * max(1.0 + p[P.mu_load] * (fz - p[P.fz0]) / p[P.fz0], 0.0))
+
+
+@_compiled
+def _geometry(p: Array, cos_fl: float, sin_fl: float, cos_fr: float, sin_fr: float) -> Geometry:
+    """Wheel positions (x_i, y_i) from the CG and steer (cos δ_i, sin δ_i), wheel order fl, fr, rl, rr."""
+    a, b = p[P.a], p[P.b]
+    half_f, half_r = 0.5 * p[P.track_f], 0.5 * p[P.track_r]
+    return (a, a, -b, -b), (half_f, -half_f, half_r, -half_r), (cos_fl, cos_fr, 1.0, 1.0), (sin_fl, sin_fr, 0.0, 0.0)
+
+
+@_compiled
+def _contact(
+    p: Array, vx: float, vy: float, r: float, omega: float, xi: float, yi: float, c: float, s: float
+) -> tuple[float, float, float]:
+    """(V_sx, V_y, V_x) of one contact patch in its wheel frame: slip speed, lateral and longitudinal speed."""
+    vxb = vx - r * yi
+    vyb = vy + r * xi
+    vxw = vxb * c + vyb * s
+    return vxw - omega * p[P.r_w], -vxb * s + vyb * c, vxw
+
+
+@_compiled
+def _contacts(p: Array, vx: float, vy: float, r: float, om: Quad, g: Geometry) -> tuple[Quad, Quad, Quad]:
+    """The four contacts' (V_sx, V_y, V_x), each as a 4-tuple in wheel order."""
+    xs, ys, cs, sn = g
+    c0 = _contact(p, vx, vy, r, om[0], xs[0], ys[0], cs[0], sn[0])
+    c1 = _contact(p, vx, vy, r, om[1], xs[1], ys[1], cs[1], sn[1])
+    c2 = _contact(p, vx, vy, r, om[2], xs[2], ys[2], cs[2], sn[2])
+    c3 = _contact(p, vx, vy, r, om[3], xs[3], ys[3], cs[3], sn[3])
+    return (c0[0], c1[0], c2[0], c3[0]), (c0[1], c1[1], c2[1], c3[1]), (c0[2], c1[2], c2[2], c3[2])
+
+
+@_compiled
+def _tire(p: Array, u: float, v: float, vsx: float, vy: float, vx: float, fz: float, mu: float) -> tuple[float, float]:
+    """(F_x, F_y) of one tire in its wheel frame from its deflections (u, v) and contact speeds (tire.py).
+
+    κ' = u/σ_κ, tan α' = v/σ_α, with Pacejka's low-speed damping faded out by V_low.
+    """
+    kappa = u / p[P.sigma_x]
+    tan_alpha = v / p[P.sigma_y]
+    k_x = p[P.c_kx] * fz
+    k_y = cornering_stiffness(fz, p[P.ky1], p[P.ky2], p[P.fz0])
+    speed = abs(vx)
+    if speed < p[P.v_low] and fz > 0.0:
+        damping = p[P.k_vlow] * 0.5 * (1.0 + math.cos(math.pi * speed / p[P.v_low]))
+        kappa -= damping * vsx / k_x
+        tan_alpha -= damping * vy / k_y
+    return tire_forces(
+        kappa, tan_alpha, fz, mu, k_x, k_y, p[P.c_x], p[P.c_y], p[P.e_x], p[P.e_y], p[P.peak_x], p[P.peak_y]
+    )  # fmt: skip
+
+
+@_compiled
+def _tires(
+    p: Array, defl: tuple[float, ...], slip: tuple[Quad, Quad, Quad], fz: Quad, mu: Quad
+) -> tuple[Quad, Quad]:
+    """(F_x, F_y) of the four tires, each a 4-tuple in wheel order; ``defl`` = (u_fl … u_rr, v_fl … v_rr)."""
+    vsx, vy, vx = slip
+    t0 = _tire(p, defl[0], defl[4], vsx[0], vy[0], vx[0], fz[0], mu[0])
+    t1 = _tire(p, defl[1], defl[5], vsx[1], vy[1], vx[1], fz[1], mu[1])
+    t2 = _tire(p, defl[2], defl[6], vsx[2], vy[2], vx[2], fz[2], mu[2])
+    t3 = _tire(p, defl[3], defl[7], vsx[3], vy[3], vx[3], fz[3], mu[3])
+    return (t0[0], t1[0], t2[0], t3[0]), (t0[1], t1[1], t2[1], t3[1])
+
+
+@_compiled
+def _rolling(p: Array, fz: Quad, om: Quad) -> Quad:
+    """Rolling-resistance wheel moments f_r F_z R_w with a smooth sign over ±rolling_speed."""
+    k = p[P.f_r] * p[P.r_w]
+    v = p[P.r_w] / p[P.v_rr]
+    return (
+        k * fz[0] * min(max(om[0] * v, -1.0), 1.0), k * fz[1] * min(max(om[1] * v, -1.0), 1.0),
+        k * fz[2] * min(max(om[2] * v, -1.0), 1.0), k * fz[3] * min(max(om[3] * v, -1.0), 1.0),
+    )  # fmt: skip
+
+
+@_compiled
+def _body_rate(
+    p: Array, vx: float, vy: float, r: float, fx: Quad, fy: Quad, g: Geometry
+) -> tuple[float, float, float, float, float, float, float]:
+    """(v̇_x, v̇_y, ṙ, a_x, a_y, ΣF_x, ΣF_y) of the planar body in body axes under the tire forces.
+
+    m(v̇_x − r v_y) = ΣF_x − F_D − m g sin θ, m(v̇_y + r v_x) = ΣF_y, I_z ṙ = M_z.
+    """
+    xs, ys, cs, sn = g
+    fx_sum = fy_sum = mz = 0.0
+    for i in range(4):
+        fxb = fx[i] * cs[i] - fy[i] * sn[i]
+        fyb = fx[i] * sn[i] + fy[i] * cs[i]
+        fx_sum += fxb
+        fy_sum += fyb
+        mz += xs[i] * fyb - ys[i] * fxb
+    m = p[P.mass]
+    ax = (fx_sum - p[P.drag] * vx * abs(vx) - p[P.gravity_x]) / m
+    ay = fy_sum / m
+    return ax + r * vy, ay - r * vx, mz / p[P.i_z], ax, ay, fx_sum, fy_sum
+
+
+@_compiled
+def _deflect_one(
+    p: Array, u: float, v: float, start: tuple[Quad, Quad, Quad], end: tuple[Quad, Quad, Quad], i: int
+) -> tuple[float, float]:
+    """Tire i's deflections (u, v) after a substep (:func:`_deflect`)."""
+    h = p[P.h_sub]
+    vsx = 0.5 * (start[0][i] + end[0][i])
+    vy = 0.5 * (start[1][i] + end[1][i])
+    speed = 0.5 * (abs(start[2][i]) + abs(end[2][i]))
+    decay_x, share_x = _relax(h * speed / p[P.sigma_x])
+    decay_y, share_y = _relax(h * speed / p[P.sigma_y])
+    lim_x = p[P.sigma_x] * p[P.slip_limit]
+    lim_y = p[P.sigma_y] * p[P.slip_limit]
+    return (
+        min(max(u * decay_x - h * vsx * share_x, -lim_x), lim_x),
+        min(max(v * decay_y - h * vy * share_y, -lim_y), lim_y),
+    )
+
+
+@_compiled
+def _deflect(
+    p: Array, defl: tuple[float, ...], start: tuple[Quad, Quad, Quad], end: tuple[Quad, Quad, Quad]
+) -> tuple[float, float, float, float, float, float, float, float]:
+    """The deflections (u_fl … u_rr, v_fl … v_rr) after a substep: u̇ = −V_sx − |V_x| u/σ_κ,
+    v̇ = −V_y − |V_x| v/σ_α, exact for the mean of the contact speeds at its start and end, bounded
+    at σ·slip_limit (the patch slides beyond)."""
+    d0 = _deflect_one(p, defl[0], defl[4], start, end, 0)
+    d1 = _deflect_one(p, defl[1], defl[5], start, end, 1)
+    d2 = _deflect_one(p, defl[2], defl[6], start, end, 2)
+    d3 = _deflect_one(p, defl[3], defl[7], start, end, 3)
+    return d0[0], d1[0], d2[0], d3[0], d0[1], d1[1], d2[1], d3[1]
+
+@_compiled
+def _relax(a: float) -> tuple[float, float]:
+    """(e^{−a}, (1 − e^{−a})/a): the exact step of u̇ = −V − (|V_x|/σ) u over h with a = h|V_x|/σ."""
+    if a < 1.0e-9:
+        return 1.0 - a, 1.0 - 0.5 * a
+    decay = math.exp(-a)
+    return decay, -math.expm1(-a) / a
+
+
 # ---- motors and clutches ------------------------------------------------------------------------
 @_compiled
 def _motor(p: Array, lag: float, command: float, omega: float) -> tuple[float, float, float]:
-    """(new lag state, realized torque, envelope limit applied) of one motor over a substep.
+    """(lag state at the end, realized torque held over the substep, envelope limit) of one motor.
 
     The electromagnetic torque follows the command clamped to [−regen·T_lim, T_lim] through a
-    first-order lag (exact for the held command) and is clamped to the envelope at the speed.
+    first-order lag (exact for the held command); the substep holds the lag's exact mean over it,
+    clamped to the envelope at the speed.
     """
     lim = torque_limit(omega, p[P.t_max], p[P.p_max], p[P.speed_max], p[P.taper])
     low = -p[P.regen] * lim
     target = min(max(command, low), lim)
-    lag = target + (lag - target) * p[P.inv_decay]
-    return lag, min(max(lag, low), lim), lim
+    mean = target + (lag - target) * p[P.inv_mean]
+    return target + (lag - target) * p[P.inv_decay], min(max(mean, low), lim), lim
 
 
 @_compiled
@@ -149,45 +329,97 @@ def _static_capacity(p: Array, fn: float) -> float:
 
 
 @_compiled
-def _stick(x: Array, p: Array, event1: bool, event2: bool) -> None:
-    """Remove the relative speed of the clutches that stick now by a momentum-conserving projection.
+def _slide(
+    x: Array, p: Array, config: int, fn: tuple[float, float], mean_slip: tuple[float, float],
+    torque: tuple[float, float],
+) -> tuple[float, float]:
+    """Sliding torques re-evaluated at the substep's mean slip, ``x`` corrected by Γ (T' − T).
 
-    The impulse acts on the motor shafts along M⁻¹cᵀ (c: the slip's row over [ω_mL, ω_mR]); its
-    kinetic-energy loss ½Δωᵀ(C M⁻¹ Cᵀ)⁻¹Δω is slip energy. A clutch already sticking is held too.
+    ``x`` holds the end of the substep under the sliding torques ``torque`` of the start slip;
+    eq. 46 at the mean slip of that prediction is the held torque that is second-order accurate in
+    the step where the Stribeck μ_eq or the slip change fast (an engagement). A clutch whose mean
+    slip changed sign keeps its torque (it sticks or reverses; :func:`_hold` decides).
+    """
+    new1, new2 = torque
+    if torque[0] != 0.0 and mean_slip[0] * torque[0] > 0.0:
+        new1 = _friction(p, fn[0], mean_slip[0])
+    if torque[1] != 0.0 and mean_slip[1] * torque[1] > 0.0:
+        new2 = _friction(p, fn[1], mean_slip[1])
+    _correct(x, p, config, U.t_f1, new1 - torque[0], U.t_f2, new2 - torque[1])
+    return new1, new2
+
+
+@_compiled
+def _correct(x: Array, p: Array, config: int, in1: int, delta1: float, in2: int, delta2: float) -> None:
+    """x_d ← x_d + Γ_c[:, in1] Δ1 + Γ_c[:, in2] Δ2: the substep's end under changed held inputs (linearity)."""
+    if delta1 == 0.0 and delta2 == 0.0:
+        return
+    d0 = X.driveline
+    gam = P.gamma + N_STATE * N_INPUT * config
+    for k in range(N_STATE):
+        x[d0 + k] += p[gam + N_INPUT * k + in1] * delta1 + p[gam + N_INPUT * k + in2] * delta2
+
+
+@_compiled
+def _hold(
+    x: Array, p: Array, config: int, fn: tuple[float, float], slip0: tuple[float, float],
+    torque: tuple[float, float], stuck: tuple[bool, bool],
+) -> tuple[float, float, bool, bool]:
+    """The clutches that stick within this substep, and the torques they transmitted over it.
+
+    ``x`` holds the driveline at the end of the substep under the sliding torques ``torque``. A
+    sliding, engaged clutch whose slip reached zero within the substep (it reversed, or the members
+    were at rest) transmits only the torque that brings its slip to zero at the end: the end state
+    is linear in the held torques (Δω⁺ = Δω⁺(T) + G (T' − T), G = ∂Δω⁺/∂T_f from the rows of Γ),
+    so T' solves G_HH (T'_H − T_H) = −Δω⁺_H for the holding set H. If T' exceeds the static
+    capacity min(K_c μ_s F_N, T_c,max(lock)) the clutch cannot hold: it slides on, its friction now
+    opposing the slip the held torques leave (the direction T' pushes), and the others are solved
+    again. ``x`` is corrected by Γ (T' − T); momentum is conserved (the clutch torques are internal)
+    and the energy the clutch dissipated is ∫T' Δω dt, counted by the caller. Returns (T'_1, T'_2,
+    C1 sticks now, C2 sticks now).
     """
     d0 = X.driveline
-    kd, ko, jm = p[P.k_d], p[P.k_o], p[P.j_m]
-    wl, wr = x[d0 + D.omega_ml], x[d0 + D.omega_mr]
-    dw1 = kd * wl - ko * wr
-    dw2 = kd * wr - ko * wl
-    g = (kd * kd + ko * ko) / jm
-    hold1 = event1 or x[X.stuck_1] > 0.5
-    hold2 = event2 or x[X.stuck_2] > 0.5
-    if hold1 and hold2:
-        g12 = -2.0 * kd * ko / jm
-        det = g * g - g12 * g12
-        l1 = (g * dw1 - g12 * dw2) / det
-        l2 = (g * dw2 - g12 * dw1) / det
-        loss = 0.5 * (l1 * dw1 + l2 * dw2)
-        single1 = 0.5 * dw1 * dw1
-        single2 = 0.5 * dw2 * dw2
-        share1 = single1 / (single1 + single2) if single1 + single2 > 0.0 else 0.5
-        x[X.e_clutch_1] += loss * share1
-        x[X.e_clutch_2] += loss * (1.0 - share1)
-    elif hold1:
-        l1, l2 = dw1 / g, 0.0
-        x[X.e_clutch_1] += 0.5 * dw1 * l1
-    else:
-        l1, l2 = 0.0, dw2 / g
-        x[X.e_clutch_2] += 0.5 * dw2 * l2
-    x[d0 + D.omega_ml] = wl - (kd * l1 - ko * l2) / jm
-    x[d0 + D.omega_mr] = wr - (kd * l2 - ko * l1) / jm
-    if event1:
-        x[X.stuck_1] = 1.0
-        x[d0 + D.psi_1] = 0.0
-    if event2:
-        x[X.stuck_2] = 1.0
-        x[d0 + D.psi_2] = 0.0
+    kd, ko = p[P.k_d], p[P.k_o]
+    gam = P.gamma + N_STATE * N_INPUT * config
+    # G_ij = ∂Δω_i⁺/∂T_fj: the slip rows (k_d, −k_o) over the motor speeds applied to Γ's columns
+    l1, r1 = p[gam + N_INPUT * D.omega_ml + U.t_f1], p[gam + N_INPUT * D.omega_mr + U.t_f1]
+    l2, r2 = p[gam + N_INPUT * D.omega_ml + U.t_f2], p[gam + N_INPUT * D.omega_mr + U.t_f2]
+    g11, g21 = kd * l1 - ko * r1, kd * r1 - ko * l1
+    g12, g22 = kd * l2 - ko * r2, kd * r2 - ko * l2
+    w_ml, w_mr = x[d0 + D.omega_ml], x[d0 + D.omega_mr]
+    end1, end2 = kd * w_ml - ko * w_mr, kd * w_mr - ko * w_ml
+    fn_open = p[P.fn_open]
+    hold1 = not stuck[0] and fn[0] > 0.0 and fn[0] >= fn_open and end1 * slip0[0] <= 0.0
+    hold2 = not stuck[1] and fn[1] > 0.0 and fn[1] >= fn_open and end2 * slip0[1] <= 0.0
+    t1, t2 = torque
+    new1, new2 = t1, t2
+    for _ in range(3):
+        if not (hold1 or hold2):
+            break
+        # the end slips with the torques of the clutches that do not hold as they now are
+        d1 = 0.0 if hold1 else new1 - t1
+        d2 = 0.0 if hold2 else new2 - t2
+        res1 = end1 + g11 * d1 + g12 * d2
+        res2 = end2 + g21 * d1 + g22 * d2
+        if hold1 and hold2:
+            det = g11 * g22 - g12 * g21
+            new1 = t1 + (g12 * res2 - g22 * res1) / det
+            new2 = t2 + (g21 * res1 - g11 * res2) / det
+        elif hold1:
+            new1 = t1 - res1 / g11
+        else:
+            new2 = t2 - res2 / g22
+        slides = False
+        if hold1 and abs(new1) > _static_capacity(p, fn[0]):
+            hold1, slides = False, True
+            new1 = _friction(p, fn[0], math.copysign(1.0e-12, new1))
+        if hold2 and abs(new2) > _static_capacity(p, fn[1]):
+            hold2, slides = False, True
+            new2 = _friction(p, fn[1], math.copysign(1.0e-12, new2))
+        if not slides:
+            break
+    _correct(x, p, config, U.t_f1, new1 - t1, U.t_f2, new2 - t2)
+    return new1, new2, hold1, hold2
 
 
 @_compiled
@@ -197,14 +429,22 @@ def _clutch_input(x: Array, p: Array, stuck: int, psi: int, fn: float, slip: flo
         held = p[P.k_lock] * x[X.driveline + psi] + p[P.c_lock] * slip
         if abs(held) <= _static_capacity(p, fn):
             return 0.0
-        # break away: the coupling's elastic energy is dissipated, friction takes over continuously
-        energy = X.e_clutch_1 if stuck == X.stuck_1 else X.e_clutch_2
-        x[energy] += 0.5 * p[P.k_lock] * x[X.driveline + psi] ** 2
+        # break away: the interface slides on; the compliance keeps its wind-up until the substep's
+        # end loads it with the sliding torque (_substep)
         x[stuck] = 0.0
-        x[X.driveline + psi] = 0.0
         if slip * held <= 0.0:
             slip = math.copysign(1.0e-12, held)
     return _friction(p, fn, slip)
+
+
+@_compiled
+def _load_coupling(x: Array, p: Array, psi: int, energy: int, torque: float) -> None:
+    """ψ ← T_f/k_c for a sliding clutch; the change of ½k_c ψ² is taken from its slip energy (stored, not lost)."""
+    k = p[P.k_lock]
+    old = x[X.driveline + psi]
+    new = torque / k
+    x[energy] -= 0.5 * k * (new * new - old * old)
+    x[X.driveline + psi] = new
 
 
 # ---- driveline ----------------------------------------------------------------------------------
@@ -228,6 +468,29 @@ def _advance_driveline(x: Array, p: Array, config: int, u: tuple[float, float, f
         x[d0 + i] = acc
 
 
+@_compiled
+def _mean(p: Array, config: int, state: int, z: tuple[float, ...]) -> float:
+    """(1/h)∫ x_state ds over the substep from z = [x_d; u] (the rows S of driveline.step_integrals)."""
+    row = P.integral + N_AUG * (N_STATE * config + state)
+    acc = 0.0
+    for j in range(N_AUG):
+        acc += p[row + j] * z[j]
+    return float(acc / p[P.h_sub])
+
+
+@_compiled
+def _dissipated(p: Array, config: int, damper: int, z: tuple[float, ...]) -> float:
+    """zᵀ W z: the energy damper 0 (shafts), 1 or 2 (the couplings of C1, C2) dissipates over the substep."""
+    w0 = P.dissipation + N_AUG * N_AUG * (3 * config + damper)
+    acc = 0.0
+    for i in range(N_AUG):
+        row = 0.0
+        for j in range(N_AUG):
+            row += p[w0 + N_AUG * i + j] * z[j]
+        acc += z[i] * row
+    return acc
+
+
 # ---- one substep --------------------------------------------------------------------------------
 @_compiled
 def _substep(
@@ -244,15 +507,17 @@ def _substep(
     sin_fr: float,
 ) -> None:
     h = p[P.h_sub]
+    w = 1.0 / p[P.n_sub]  # weight of this substep in the step means
     d0 = X.driveline
-    kd, ko, g = p[P.k_d], p[P.k_o], p[P.k_g] * p[P.k_o]
-    r_w = p[P.r_w]
+    kd, ko = p[P.k_d], p[P.k_o]
+    r_w, j_w = p[P.r_w], p[P.j_w]
 
-    # ball-ramp normal force, τ_a Ḟ_N + F_N = u_N (eq. 44), exact for the held input
-    fn1 = u_n1 + (x[X.normal_force_1] - u_n1) * p[P.act_decay]
-    fn2 = u_n2 + (x[X.normal_force_2] - u_n2) * p[P.act_decay]
-    x[X.normal_force_1] = fn1
-    x[X.normal_force_2] = fn2
+    # ball-ramp normal force, τ_a Ḟ_N + F_N = u_N (eq. 44), exact for the held input; the clutch
+    # sees its mean over the substep
+    fn1 = u_n1 + (x[X.normal_force_1] - u_n1) * p[P.act_mean]
+    fn2 = u_n2 + (x[X.normal_force_2] - u_n2) * p[P.act_mean]
+    x[X.normal_force_1] = u_n1 + (x[X.normal_force_1] - u_n1) * p[P.act_decay]
+    x[X.normal_force_2] = u_n2 + (x[X.normal_force_2] - u_n2) * p[P.act_decay]
 
     # motors (eqs. 50–51 inputs): inverter lag, envelope at the current speed, traction only
     w_ml0, w_mr0 = x[d0 + D.omega_ml], x[d0 + D.omega_mr]
@@ -260,159 +525,120 @@ def _substep(
     lag_r, t_mr, lim_r = _motor(p, x[X.motor_torque_r], cmd_r, w_mr0)
     x[X.motor_torque_l] = lag_l
     x[X.motor_torque_r] = lag_r
-    y[Y.motor_torque_left] = t_ml
-    y[Y.motor_torque_right] = t_mr
+    y[Y.motor_torque_left] += w * t_ml
+    y[Y.motor_torque_right] += w * t_mr
     # the limit that bound the torque over this step (AxleState's motor_torque_limit_*)
-    y[Y.motor_torque_limit_left] = lim_l
-    y[Y.motor_torque_limit_right] = lim_r
+    y[Y.motor_torque_limit_left] += w * lim_l
+    y[Y.motor_torque_limit_right] += w * lim_r
 
-    # loads: weight, downforce, quasi-static load transfer from the last tire forces
-    vx, vy, r = x[X.vx], x[X.vy], x[X.yaw_rate]
-    a, b = p[P.a], p[P.b]
-    wheelbase = a + b
-    lift = p[P.lift] * vx * vx
-    fz_front = (p[P.gravity_z] * b - x[X.force_x_sum] * p[P.h_cg]) / wheelbase + lift * p[P.aero_front]
-    fz_rear = (p[P.gravity_z] * a + x[X.force_x_sum] * p[P.h_cg]) / wheelbase + lift * (1.0 - p[P.aero_front])
-    roll = x[X.force_y_sum] * p[P.h_cg]
-    dfz_f = p[P.roll_front] * roll / p[P.track_f]
-    dfz_r = (1.0 - p[P.roll_front]) * roll / p[P.track_r]
-    fz = (
-        max(0.5 * fz_front - dfz_f, 0.0),
-        max(0.5 * fz_front + dfz_f, 0.0),
-        max(0.5 * fz_rear - dfz_r, 0.0),
-        max(0.5 * fz_rear + dfz_r, 0.0),
-    )
-
-    # tire forces from the transient deflections (tire.py); wheel order fl, fr, rl, rr
-    half_f, half_r = 0.5 * p[P.track_f], 0.5 * p[P.track_r]
-    xs = (a, a, -b, -b)
-    ys = (half_f, -half_f, half_r, -half_r)
-    cs = (cos_fl, cos_fr, 1.0, 1.0)
-    sn = (sin_fl, sin_fr, 0.0, 0.0)
-    omega = (x[X.omega_fl], x[X.omega_fr], x[d0 + D.omega_wl], x[d0 + D.omega_wr])
-    sig_x, sig_y = p[P.sigma_x], p[P.sigma_y]
-    fx_sum = 0.0
-    fy_sum = 0.0
-    mz = 0.0
+    # loads from the last tire forces (quasi-static transfer), friction per wheel at its load
+    fz = loads(p, x[X.vx], x[X.force_x_sum], x[X.force_y_sum])
+    mu = (
+        _load_friction(p, y[Y.mu], fz[0]), _load_friction(p, y[Y.mu + 1], fz[1]),
+        _load_friction(p, y[Y.mu + 2], fz[2]), _load_friction(p, y[Y.mu + 3], fz[3]),
+    )  # fmt: skip
+    geometry = _geometry(p, cos_fl, sin_fl, cos_fr, sin_fr)
     for i in range(4):
-        vxb = vx - r * ys[i]
-        vyb = vy + r * xs[i]
-        vxw = vxb * cs[i] + vyb * sn[i]
-        vyw = -vxb * sn[i] + vyb * cs[i]
-        vsx = vxw - omega[i] * r_w
-        kappa = x[X.defl_long + i] / sig_x
-        tan_alpha = x[X.defl_lat + i] / sig_y
-        k_x = p[P.c_kx] * fz[i]
-        k_y = cornering_stiffness(fz[i], p[P.ky1], p[P.ky2], p[P.fz0])
-        speed = abs(vxw)
-        if speed < p[P.v_low] and fz[i] > 0.0:
-            damping = p[P.k_vlow] * 0.5 * (1.0 + math.cos(math.pi * speed / p[P.v_low]))
-            kappa -= damping * vsx / k_x
-            tan_alpha -= damping * vyw / k_y
-        f_x, f_y = tire_forces(
-            kappa, tan_alpha, fz[i], y[Y.mu + i], k_x, k_y,
-            p[P.c_x], p[P.c_y], p[P.e_x], p[P.e_y], p[P.peak_x], p[P.peak_y],
-        )  # fmt: skip
-        fxb = f_x * cs[i] - f_y * sn[i]
-        fyb = f_x * sn[i] + f_y * cs[i]
-        fx_sum += fxb
-        fy_sum += fyb
-        mz += xs[i] * fyb - ys[i] * fxb
-        y[Y.normal_load + i] = fz[i]
-        y[Y.slip_ratio + i] = x[X.defl_long + i] / sig_x
-        y[Y.slip_angle + i] = x[X.defl_lat + i] / sig_y  # tan α', turned into α' in step()
-        y[Y.fx + i] = f_x
-        y[Y.fy + i] = f_y
+        y[Y.normal_load + i] += w * fz[i]
+        y[Y.slip_ratio + i] = x[X.defl_long + i] / p[P.sigma_x]
+        y[Y.slip_angle + i] = x[X.defl_lat + i] / p[P.sigma_y]  # tan α', turned into α' in step()
 
-    # rolling resistance: a wheel moment f_r F_z R_w with a smooth sign over ±rolling_speed
-    m_rr = (
-        p[P.f_r] * fz[0] * r_w * min(max(omega[0] * r_w / p[P.v_rr], -1.0), 1.0),
-        p[P.f_r] * fz[1] * r_w * min(max(omega[1] * r_w / p[P.v_rr], -1.0), 1.0),
-        p[P.f_r] * fz[2] * r_w * min(max(omega[2] * r_w / p[P.v_rr], -1.0), 1.0),
-        p[P.f_r] * fz[3] * r_w * min(max(omega[3] * r_w / p[P.v_rr], -1.0), 1.0),
-    )
+    # tires, body and wheels by Heun's method (second order): forces at the start, a prediction of
+    # the end, forces there, and the mean of both held over the substep
+    vx0, vy0, r0 = x[X.vx], x[X.vy], x[X.yaw_rate]
+    om0 = (x[X.omega_fl], x[X.omega_fr], x[d0 + D.omega_wl], x[d0 + D.omega_wr])
+    defl0 = to_fixed_tuple(x[X.defl_long : X.defl_long + 8], 8)
+    slip0 = _contacts(p, vx0, vy0, r0, om0, geometry)
+    fx0, fy0 = _tires(p, defl0, slip0, fz, mu)
+    mrr0 = _rolling(p, fz, om0)
+    rate0 = _body_rate(p, vx0, vy0, r0, fx0, fy0, geometry)
 
-    # body (planar, body axes): m(v̇_x − r v_y) = ΣF_x − F_D − m g sin θ, m(v̇_y + r v_x) = ΣF_y, I_z ṙ = M_z
-    m = p[P.mass]
-    ax = (fx_sum - p[P.drag] * vx * abs(vx) - p[P.gravity_x]) / m
-    ay = fy_sum / m
-    x[X.vx] = vx + h * (ax + r * vy)
-    x[X.vy] = vy + h * (ay - r * vx)
-    x[X.yaw_rate] = r + h * mz / p[P.i_z]
-    x[X.force_x_sum] = fx_sum
-    x[X.force_y_sum] = fy_sum
-    y[Y.ax] = ax
-    y[Y.ay] = ay
-
-    # front wheels roll freely: J_w ω̇ = −R_w F_x − M_rr
-    x[X.omega_fl] = omega[0] - h * (r_w * y[Y.fx] + m_rr[0]) / p[P.j_w]
-    x[X.omega_fr] = omega[1] - h * (r_w * y[Y.fx + 1] + m_rr[1]) / p[P.j_w]
-
-    # clutches: break-away test, sliding torques (eqs. 46–47)
-    w_wl0, w_wr0 = omega[2], omega[3]
+    # prediction: body and front wheels (Euler), clutches at the start slip, the driveline exactly
+    vx1, vy1, r1 = vx0 + h * rate0[0], vy0 + h * rate0[1], r0 + h * rate0[2]
+    om_fl1 = om0[0] - h * (r_w * fx0[0] + mrr0[0]) / j_w
+    om_fr1 = om0[1] - h * (r_w * fx0[1] + mrr0[1]) / j_w
     dw1_0 = kd * w_ml0 - ko * w_mr0
     dw2_0 = kd * w_mr0 - ko * w_ml0
     tf1 = _clutch_input(x, p, X.stuck_1, D.psi_1, fn1, dw1_0)
     tf2 = _clutch_input(x, p, X.stuck_2, D.psi_2, fn2, dw2_0)
     stuck1 = x[X.stuck_1] > 0.5
     stuck2 = x[X.stuck_2] > 0.5
-    dphi_l0 = g * w_ml0 - w_wl0
-    dphi_r0 = g * w_mr0 - w_wr0
-
-    # driveline, exact for the held inputs (stable at the lock stiffness)
-    t_rl = r_w * y[Y.fx + 2] + m_rr[2]
-    t_rr = r_w * y[Y.fx + 3] + m_rr[3]
     config = (1 if stuck1 else 0) + (2 if stuck2 else 0)
-    _advance_driveline(x, p, config, (t_ml, t_mr, t_rl, t_rr, tf1, tf2))
-    w_ml, w_mr = x[d0 + D.omega_ml], x[d0 + D.omega_mr]
-    w_wl, w_wr = x[d0 + D.omega_wl], x[d0 + D.omega_wr]
-    dw1 = kd * w_ml - ko * w_mr
-    dw2 = kd * w_mr - ko * w_ml
+    t_rl0 = r_w * fx0[2] + mrr0[2]
+    t_rr0 = r_w * fx0[3] + mrr0[3]
+    old = to_fixed_tuple(x[d0 : d0 + N_STATE], N_STATE)
+    _advance_driveline(x, p, config, (t_ml, t_mr, t_rl0, t_rr0, tf1, tf2))
 
-    # energy: motors in, rear tires out, clutch slip and shaft damping lost (trapezoidal)
-    x[X.e_motor] += 0.5 * h * (t_ml * (w_ml0 + w_ml) + t_mr * (w_mr0 + w_mr))
-    x[X.e_wheel] += 0.5 * h * (t_rl * (w_wl0 + w_wl) + t_rr * (w_wr0 + w_wr))
-    dphi_l = g * w_ml - w_wl
-    dphi_r = g * w_mr - w_wr
-    x[X.e_shaft_damping] += (
-        0.5 * h * p[P.c_s] * (dphi_l0 * dphi_l0 + dphi_l * dphi_l + dphi_r0 * dphi_r0 + dphi_r * dphi_r)
-    )
-    if stuck1:
-        x[X.e_clutch_1] += 0.5 * h * p[P.c_lock] * (dw1_0 * dw1_0 + dw1 * dw1)
-    else:
-        x[X.e_clutch_1] += 0.5 * h * tf1 * (dw1_0 + dw1)
-    if stuck2:
-        x[X.e_clutch_2] += 0.5 * h * p[P.c_lock] * (dw2_0 * dw2_0 + dw2 * dw2)
-    else:
-        x[X.e_clutch_2] += 0.5 * h * tf2 * (dw2_0 + dw2)
-
-    # realized T_c (positive from o toward d, eq. 15): −T_f, the coupling's torque while sticking
-    y[Y.clutch_torque_c1] = -(p[P.k_lock] * x[d0 + D.psi_1] + p[P.c_lock] * dw1) if stuck1 else -tf1
-    y[Y.clutch_torque_c2] = -(p[P.k_lock] * x[d0 + D.psi_2] + p[P.c_lock] * dw2) if stuck2 else -tf2
-
-    # stick events: the slip reversed against the friction torque (or the members were at rest)
-    fn_open = p[P.fn_open]
-    event1 = not stuck1 and fn1 > 0.0 and fn1 >= fn_open and (tf1 == 0.0 or dw1 * tf1 <= 0.0)
-    event2 = not stuck2 and fn2 > 0.0 and fn2 >= fn_open and (tf2 == 0.0 or dw2 * tf2 <= 0.0)
-    if event1 or event2:
-        _stick(x, p, event1, event2)
-
-    # tire deflections from the new velocities: u̇ = −V_sx − |V_x| u/σ (implicit in the decay)
-    vx, vy, r = x[X.vx], x[X.vy], x[X.yaw_rate]
-    omega = (x[X.omega_fl], x[X.omega_fr], x[d0 + D.omega_wl], x[d0 + D.omega_wr])
-    lim_x = sig_x * p[P.slip_limit]
-    lim_y = sig_y * p[P.slip_limit]
+    # correction: the forces at the predicted end; the body, the wheels and the driveline (exactly,
+    # by linearity in the held torques) under the mean forces
+    om1 = (om_fl1, om_fr1, x[d0 + D.omega_wl], x[d0 + D.omega_wr])
+    slip1 = _contacts(p, vx1, vy1, r1, om1, geometry)
+    fx1, fy1 = _tires(p, _deflect(p, defl0, slip0, slip1), slip1, fz, mu)
+    mrr1 = _rolling(p, fz, om1)
+    rate1 = _body_rate(p, vx1, vy1, r1, fx1, fy1, geometry)
+    x[X.vx] = vx0 + 0.5 * h * (rate0[0] + rate1[0])
+    x[X.vy] = vy0 + 0.5 * h * (rate0[1] + rate1[1])
+    x[X.yaw_rate] = r0 + 0.5 * h * (rate0[2] + rate1[2])
+    x[X.omega_fl] = om0[0] - 0.5 * h * (r_w * (fx0[0] + fx1[0]) + mrr0[0] + mrr1[0]) / j_w
+    x[X.omega_fr] = om0[1] - 0.5 * h * (r_w * (fx0[1] + fx1[1]) + mrr0[1] + mrr1[1]) / j_w
+    t_rl = 0.5 * (t_rl0 + r_w * fx1[2] + mrr1[2])
+    t_rr = 0.5 * (t_rr0 + r_w * fx1[3] + mrr1[3])
+    _correct(x, p, config, U.t_rl, t_rl - t_rl0, U.t_rr, t_rr - t_rr0)
+    # the next substep's loads from the forces at the end of this one
+    x[X.force_x_sum] = rate1[5]
+    x[X.force_y_sum] = rate1[6]
+    y[Y.ax] += w * 0.5 * (rate0[3] + rate1[3])
+    y[Y.ay] += w * 0.5 * (rate0[4] + rate1[4])
     for i in range(4):
-        vxb = vx - r * ys[i]
-        vyb = vy + r * xs[i]
-        vxw = vxb * cs[i] + vyb * sn[i]
-        vyw = -vxb * sn[i] + vyb * cs[i]
-        vsx = vxw - omega[i] * r_w
-        speed = abs(vxw)
-        u = (x[X.defl_long + i] - h * vsx) / (1.0 + h * speed / sig_x)
-        v = (x[X.defl_lat + i] - h * vyw) / (1.0 + h * speed / sig_y)
-        x[X.defl_long + i] = min(max(u, -lim_x), lim_x)
-        x[X.defl_lat + i] = min(max(v, -lim_y), lim_y)
+        y[Y.fx + i] += w * 0.5 * (fx0[i] + fx1[i])
+        y[Y.fy + i] += w * 0.5 * (fy0[i] + fy1[i])
+
+    # sliding torques at the substep's mean slip (predictor–corrector, second order in the step)
+    z = (*old, t_ml, t_mr, t_rl, t_rr, tf1, tf2)
+    m_ml, m_mr = _mean(p, config, D.omega_ml, z), _mean(p, config, D.omega_mr, z)
+    tf1, tf2 = _slide(x, p, config, (fn1, fn2), (kd * m_ml - ko * m_mr, kd * m_mr - ko * m_ml), (tf1, tf2))
+    # stick events: a clutch whose slip reached zero within the substep transmits only the torque
+    # that brings it to zero, then sticks
+    tf1, tf2, event1, event2 = _hold(x, p, config, (fn1, fn2), (dw1_0, dw2_0), (tf1, tf2), (stuck1, stuck2))
+
+    # energy over the substep, exact for the held inputs: motors in, rear tires out, clutch slip and
+    # shaft damping lost; the mean speeds and dissipations are linear and quadratic in [x_d; u]
+    z = (*old, t_ml, t_mr, t_rl, t_rr, tf1, tf2)
+    m_ml, m_mr = _mean(p, config, D.omega_ml, z), _mean(p, config, D.omega_mr, z)
+    m_dw1, m_dw2 = kd * m_ml - ko * m_mr, kd * m_mr - ko * m_ml
+    x[X.e_motor] += h * (t_ml * m_ml + t_mr * m_mr)
+    x[X.e_wheel] += h * (t_rl * _mean(p, config, D.omega_wl, z) + t_rr * _mean(p, config, D.omega_wr, z))
+    x[X.e_shaft_damping] += _dissipated(p, config, 0, z)
+    # realized T_c (positive from o toward d, eq. 15): −T_f, the coupling's mean torque while sticking
+    if stuck1:
+        x[X.e_clutch_1] += _dissipated(p, config, 1, z)
+        y[Y.clutch_torque_c1] -= w * (p[P.k_lock] * _mean(p, config, D.psi_1, z) + p[P.c_lock] * m_dw1)
+    else:
+        x[X.e_clutch_1] += h * tf1 * m_dw1
+        y[Y.clutch_torque_c1] -= w * tf1
+    if stuck2:
+        x[X.e_clutch_2] += _dissipated(p, config, 2, z)
+        y[Y.clutch_torque_c2] -= w * (p[P.k_lock] * _mean(p, config, D.psi_2, z) + p[P.c_lock] * m_dw2)
+    else:
+        x[X.e_clutch_2] += h * tf2 * m_dw2
+        y[Y.clutch_torque_c2] -= w * tf2
+    # the coupling of eq. 49 is a compliance in series with the friction interface: while the
+    # interface slides it carries the sliding torque, ψ = T_f/k_c, and its elastic energy is stored,
+    # not dissipated; a clutch that stuck now holds from here on by the coupling, continuous in torque
+    if not stuck1:
+        _load_coupling(x, p, D.psi_1, X.e_clutch_1, tf1)
+    if not stuck2:
+        _load_coupling(x, p, D.psi_2, X.e_clutch_2, tf2)
+    if event1:
+        x[X.stuck_1] = 1.0
+    if event2:
+        x[X.stuck_2] = 1.0
+
+    # tire deflections over the substep from the slip velocities at its start and its end
+    om = (x[X.omega_fl], x[X.omega_fr], x[d0 + D.omega_wl], x[d0 + D.omega_wr])
+    defl = _deflect(p, defl0, slip0, _contacts(p, x[X.vx], x[X.vy], x[X.yaw_rate], om, geometry))
+    for i in range(8):
+        x[X.defl_long + i] = defl[i]
     x[X.time] += h
 
 
@@ -473,11 +699,19 @@ def step(
                 mu = p[P.patch + (2 if i % 2 == 0 else 3) * n_patch + j]
         y[Y.mu + i] = mu
 
+    # quantities held over each substep are reported as their means over the step
+    for i in MEANS:
+        y[i] = 0.0
+    e1, e2 = x[X.e_clutch_1], x[X.e_clutch_2]
     for _ in range(int(p[P.n_sub])):
         _substep(x, p, y, u_n1, u_n2, t_m_left, t_m_right, cos_fl, sin_fl, cos_fr, sin_fr)
+    # slip power (eq. 48): the clutches' dissipation over the step, over h
+    h = p[P.h_sub] * p[P.n_sub]
+    y[Y.clutch_slip_power_c1] = (x[X.e_clutch_1] - e1) / h
+    y[Y.clutch_slip_power_c2] = (x[X.e_clutch_2] - e2) / h
+    y[Y.clutch_slip_power] = y[Y.clutch_slip_power_c1] + y[Y.clutch_slip_power_c2]
 
     # pose and travelled distance at the plant step
-    h = p[P.h_sub] * p[P.n_sub]
     vx, vy, r = x[X.vx], x[X.vy], x[X.yaw_rate]
     x[X.yaw] += h * r
     x[X.pos_x] += h * (vx * math.cos(x[X.yaw]) - vy * math.sin(x[X.yaw]))
@@ -515,11 +749,6 @@ def _outputs(x: Array, p: Array, y: Array, steer: float) -> None:
     y[Y.clutch_normal_force_c2] = fn2
     y[Y.clutch_locked_c1] = 1.0 if stuck1 else 0.0
     y[Y.clutch_locked_c2] = 1.0 if stuck2 else 0.0
-    p1 = abs(y[Y.clutch_torque_c1] * dw1)
-    p2 = abs(y[Y.clutch_torque_c2] * dw2)
-    y[Y.clutch_slip_power] = p1 + p2
-    y[Y.clutch_slip_power_c1] = p1
-    y[Y.clutch_slip_power_c2] = p2
     y[Y.clutch_energy] = x[X.e_clutch_1] + x[X.e_clutch_2]
     y[Y.clutch_energy_c1] = x[X.e_clutch_1]
     y[Y.clutch_energy_c2] = x[X.e_clutch_2]

@@ -179,6 +179,8 @@ DRIVELINE_INPUT = Layout(
 N_STATE = DRIVELINE_STATE.size
 N_INPUT = DRIVELINE_INPUT.size
 N_CONFIG = 4
+#: Size of the driveline's state and held input together, z = [x_d; u] (the step integrals' argument).
+N_AUG = N_STATE + N_INPUT
 
 STATE_LAYOUT = Layout(
     "x",
@@ -216,10 +218,12 @@ PARAM_LAYOUT = Layout(
         Field("n_delay", "ball-ramp dead time in plant steps"),
         *_scalars("k_d", "k_o", "k_g", "t_max", "p_max", "speed_max", "taper"),
         Field("inv_decay", "e^{−h_sub/τ_inv}"),
+        Field("inv_mean", "(τ_inv/h_sub)(1 − e^{−h_sub/τ_inv}): the lag's mean over a substep"),
         Field("regen", "braking share of the envelope"),
         Field("k_c", "K_c (m)"),
         *_scalars("mu_s", "mu_k", "omega_s", "stribeck_exp", "cap_slip", "cap_lock", "fn_max"),
         Field("act_decay", "e^{−h_sub/τ_a}"),
+        Field("act_mean", "(τ_a/h_sub)(1 − e^{−h_sub/τ_a})"),
         Field("fn_open", "normal force below which a clutch neither sticks nor slips (N)"),
         *_scalars("j_m", "k_s", "c_s", "k_lock", "c_lock", "mass", "i_z"),
         Field("a", "CG to front axle (m)"),
@@ -232,6 +236,7 @@ PARAM_LAYOUT = Layout(
         Field("gravity_z", "m g cos θ (N)"),
         Field("c_kx", "K_x/F_z"),
         *_scalars("ky1", "ky2", "fz0", "c_x", "c_y", "e_x", "e_y"),
+        Field("mu_load", "p_D: friction μ (1 + p_D (F_z − F_z0)/F_z0) at the tire's load"),
         Field("peak_x", "B x at the pure-slip peak, longitudinal"),
         Field("peak_y", "B x at the pure-slip peak, lateral"),
         *_scalars("sigma_x", "sigma_y", "k_vlow", "v_low", "slip_limit"),
@@ -239,6 +244,12 @@ PARAM_LAYOUT = Layout(
         Field("n_patch", "number of μ patches"),
         Field("phi", "Φ_c = e^{A_c h} per configuration, row-major", width=N_CONFIG * N_STATE * N_STATE),
         Field("gamma", "Γ_c = ∫₀ʰ e^{A_c s} ds B per configuration, row-major", width=N_CONFIG * N_STATE * N_INPUT),
+        Field("integral", "S_c with ∫₀ʰ x_d ds = S_c [x_d; u], per configuration", width=N_CONFIG * N_STATE * N_AUG),
+        Field(
+            "dissipation",
+            "W_ck: energy damper k (shafts, C1's, C2's coupling) dissipates over h = zᵀ W_ck z, z = [x_d; u]",
+            width=N_CONFIG * 3 * N_AUG * N_AUG,
+        ),
     ],
     tail=Field("patch", "μ patches: start[n], end[n], mu_left[n], mu_right[n] (m, m, 1, 1)"),
 )

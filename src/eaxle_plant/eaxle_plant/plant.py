@@ -26,7 +26,7 @@ from eaxle_model.gears import Ratios
 from eaxle_model.modes import ClutchState, Mode
 from eaxle_model.statics import wheel_torques
 from eaxle_plant import kernel as k
-from eaxle_plant.driveline import transition_matrices
+from eaxle_plant.driveline import step_integrals, transition_matrices
 from eaxle_plant.layout import AXLE_STATE, OUTPUT_LAYOUT, PARAM_LAYOUT, STATE_LAYOUT, VEHICLE_STATE, D, X, Y
 from eaxle_plant.simparams import SimParams
 from eaxle_plant.tire import peak_input
@@ -65,21 +65,29 @@ def delay_steps(axle: AxleParams, sim: SimParams) -> int:
     return round(axle.clutch.actuator_delay * sim.rate_hz)
 
 
+def lag_mean(tau: float, h: float) -> float:
+    """(τ/h)(1 − e^{−h/τ}): a first-order lag's mean over a step of length h, as a share of its initial offset."""
+    return float(-np.expm1(-h / tau) * tau / h)
+
+
 def pack(axle: AxleParams, sim: SimParams) -> NDArray[np.float64]:
     """The kernel's parameter vector (``layout.PARAM_LAYOUT``)."""
     r, mo, c = axle.ratios, axle.motor, axle.clutch
     d, v, t, s = sim.driveline, sim.vehicle, sim.tire, sim.scenario
     h = 1.0 / (sim.rate_hz * sim.substeps)
     phi, gam = transition_matrices(r, d, v.wheel_inertia, h)
+    integral, dissipation = step_integrals(r, d, v.wheel_inertia, h)
     values = {
         "h_sub": h, "n_sub": sim.substeps, "n_delay": delay_steps(axle, sim),
         "k_d": r.k_d, "k_o": r.k_o, "k_g": r.k_g,
         "t_max": mo.t_max, "p_max": mo.p_max, "speed_max": mo.speed_max, "taper": mo.taper,
-        "inv_decay": np.exp(-h / d.inverter_time_constant), "regen": d.regen_fraction,
+        "inv_decay": np.exp(-h / d.inverter_time_constant), "inv_mean": lag_mean(d.inverter_time_constant, h),
+        "regen": d.regen_fraction,
         "k_c": c.torque_coefficient, "mu_s": c.mu_static, "mu_k": c.mu_kinetic,
         "omega_s": c.stribeck_speed, "stribeck_exp": c.stribeck_exponent,
         "cap_slip": c.capacity_slip, "cap_lock": c.capacity_lock, "fn_max": c.normal_force_max,
-        "act_decay": np.exp(-h / c.actuator_time_constant), "fn_open": d.clutch_open_force,
+        "act_decay": np.exp(-h / c.actuator_time_constant), "act_mean": lag_mean(c.actuator_time_constant, h),
+        "fn_open": d.clutch_open_force,
         "j_m": d.motor_side_inertia, "k_s": d.shaft_stiffness, "c_s": d.shaft_damping,
         "k_lock": d.lock_stiffness, "c_lock": d.lock_damping,
         "mass": v.mass, "i_z": v.yaw_inertia, "a": v.a, "b": v.b, "h_cg": v.cg_height,
@@ -90,11 +98,12 @@ def pack(axle: AxleParams, sim: SimParams) -> NDArray[np.float64]:
         "gravity_x": v.mass * GRAVITY * np.sin(s.grade), "gravity_z": v.mass * GRAVITY * np.cos(s.grade),
         "c_kx": t.long_stiffness, "ky1": t.cornering_coefficient, "ky2": t.cornering_load_ratio,
         "fz0": t.nominal_load, "c_x": t.shape_long, "c_y": t.shape_lat,
-        "e_x": t.curvature_long, "e_y": t.curvature_lat,
+        "e_x": t.curvature_long, "e_y": t.curvature_lat, "mu_load": t.friction_load_sensitivity,
         "peak_x": peak_input(t.shape_long, t.curvature_long), "peak_y": peak_input(t.shape_lat, t.curvature_lat),
         "sigma_x": t.relaxation_long, "sigma_y": t.relaxation_lat,
         "k_vlow": t.low_speed_damping, "v_low": t.low_speed, "slip_limit": t.slip_limit,
         "mu": s.mu, "n_patch": len(s.patch_start), "phi": phi, "gamma": gam,
+        "integral": integral, "dissipation": dissipation,
     }  # fmt: skip
     patches = (s.patch_start, s.patch_end, s.patch_mu_left, s.patch_mu_right)
     return PARAM_LAYOUT.pack(values, np.concatenate([np.asarray(a, dtype=np.float64) for a in patches]))

@@ -1,4 +1,4 @@
-"""Parameters of the ``sim`` node: rate, integration, driveline, vehicle, tire, driver, scenario (issue 4 §6).
+"""Parameters of the ``sim`` node: rate, integration, driveline, vehicle, tire, driver, scenario.
 
 Values live in ``config/sim.yaml`` under ``sim: ros__parameters:`` (ROS 2 parameter format); the
 axle design comes from eaxle_model's ``axle.yaml`` (``/**``, prefix ``axle.``) and is not repeated.

@@ -3,7 +3,9 @@
 The force law itself is compiled in :mod:`eaxle_plant.kernel` (``tire_forces``); this module holds
 the parameters and the peak of the pure-slip curve, which the combined-slip method needs.
 
-- Pure slip (Pacejka 2012, eq. 4.49): F = D sin(C atan(Bx − E(Bx − atan Bx))), D = μ F_z.
+- Pure slip (Pacejka 2012, eq. 4.49): F = D sin(C atan(Bx − E(Bx − atan Bx))), D = μ F_z, with
+  the load dependence of the friction μ(F_z) = μ_road (1 + p_D (F_z − F_z0)/F_z0) (Pacejka's
+  p_Dx2/p_Dy2 with df_z = (F_z − F_z0)/F_z0, one coefficient for both directions).
   The road's μ scales the peak while the slip stiffnesses K = B·C·D stay those of the tire
   (Pacejka's similarity for friction, 2012 §4.3.2): B = K/(C·D), so the peak slip moves with μ.
 - Slip stiffnesses: longitudinal K_x = c_x F_z; cornering K_y = p_Ky1 F_z0 sin(2 atan(F_z/(p_Ky2 F_z0)))
@@ -39,6 +41,9 @@ class TireParams:
     shape_lat: float = spec("1", "C_y, lateral shape factor (> 1: a peak)", 1.05, 1.99)
     curvature_long: float = spec("1", "E_x, longitudinal curvature factor", -5.0, 0.99)
     curvature_lat: float = spec("1", "E_y, lateral curvature factor", -5.0, 0.99)
+    friction_load_sensitivity: float = spec(
+        "1", "p_D: the tire's friction is μ·(1 + p_D·(F_z − F_z0)/F_z0) (Pacejka's p_Dx2, p_Dy2; 0: none)", -0.5, 0.5
+    )
     relaxation_long: float = spec("m", "σ_κ, longitudinal relaxation length", 0.005, 2.0)
     relaxation_lat: float = spec("m", "σ_α, lateral relaxation length", 0.005, 2.0)
     low_speed_damping: float = spec("N·s/m", "k_Vlow0, contact damping at standstill", 0.0, 1.0e5)

@@ -7,7 +7,7 @@ import pytest
 
 from eaxle_model.friction import mu_eq, slip_torque_of
 from eaxle_model.statics import wheel_torques
-from eaxle_plant.plant import Plant
+from eaxle_plant.plant import Plant, lag_mean
 
 from .helpers import constant, params, plant, run
 
@@ -86,8 +86,12 @@ def test_lock_breaks_away_at_its_capacity() -> None:
     end = rec["time"] > 0.5
     assert not rec["clutch_locked_c1"][end].any()
     assert np.abs(rec["clutch_torque_c1"][end]) == pytest.approx(p.axle.clutch.capacity_slip)  # eq. 46 saturated
-    power = np.abs(rec["clutch_torque_c1"] * rec["clutch_slip_speed_c1"])
-    assert rec["clutch_slip_power_c1"] == pytest.approx(power)  # eq. 48
+    # eq. 48 over each step, the rate of the slip energy: |T_c| times the slip's mean (≈ its ends' mean)
+    slip = np.abs(rec["clutch_slip_speed_c1"])
+    mean_power = np.abs(rec["clutch_torque_c1"][1:]) * 0.5 * (slip[:-1] + slip[1:])
+    assert rec["clutch_slip_power_c1"][1:][end[1:]] == pytest.approx(mean_power[end[1:]], rel=1e-6)
+    energy = np.diff(rec["clutch_energy_c1"])
+    assert rec["clutch_slip_power_c1"][1:] * p.dt == pytest.approx(energy, rel=1e-9, abs=1e-12)
     assert np.all(np.diff(rec["clutch_energy_c1"]) >= 0.0) and rec["clutch_energy_c1"][-1] > 0.0
 
 
@@ -103,13 +107,17 @@ def test_stiction_then_stribeck_sliding() -> None:
     stuck = rec["clutch_locked_c1"] == 1.0
     static = c.torque_coefficient * c.mu_static * f_n
     assert np.abs(rec["clutch_torque_c1"][stuck]).max() == pytest.approx(static, rel=0.02)
-    # sliding over a whole step (stuck neither before nor after it): eq. 46 at the slip the step started from
+    # sliding over a whole step (stuck neither before nor after it): eq. 46 at the step's mean slip
+    # (the mean of its ends to second order) and the ball-ramp force's mean over the step (the lag's
+    # exact mean from the force it started at)
     sliding = ~stuck[1:] & ~stuck[:-1]
     assert sliding[-100:].all()
-    slip = rec["clutch_slip_speed_c1"][:-1][sliding]
+    slip = 0.5 * (rec["clutch_slip_speed_c1"][:-1] + rec["clutch_slip_speed_c1"][1:])[sliding]
     mu = np.array([mu_eq(w, c.mu_static, c.mu_kinetic, c.stribeck_speed, c.stribeck_exponent) for w in slip])
     torque = np.abs(rec["clutch_torque_c1"][1:][sliding])
-    assert torque == pytest.approx(c.torque_coefficient * mu * rec["clutch_normal_force_c1"][1:][sliding], rel=1e-12)
+    start = rec["clutch_normal_force_c1"][:-1][sliding]
+    f_mean = f_n + (start - f_n) * lag_mean(c.actuator_time_constant, p.dt)
+    assert torque == pytest.approx(c.torque_coefficient * mu * f_mean, rel=1.5e-2)  # at the start slip: 4 %
     assert torque[-1] == pytest.approx(c.torque_coefficient * c.mu_kinetic * f_n)
     assert np.abs(rec["clutch_torque_c1"][-1]) < static  # sliding friction below the break-away torque
 

@@ -3,9 +3,9 @@
 ∫ΣT_m ω_m dt = ∫ΣT_r ω_w dt + E_slip + ∫c_s Σφ̇² dt + ΔE_stored, with T_r the tire's resisting torque
 at each rear wheel, E_slip the clutches' dissipation (eq. 48, sliding, stick events, break-aways and
 the engaged coupling's damping) and E_stored the kinetic energy of the motor sides and rear wheels
-plus the elastic energy of shafts and couplings. The accounting is trapezoidal over each step; the
-stated tolerance, 0.01 % of the motor energy plus 0.5 J, bounds its O(h²) error (measured: ≤ 0.16 J
-on 25–56 kJ).
+plus the elastic energy of shafts and couplings. Every term is integrated exactly over each substep
+(the driveline is linear under its held inputs), so the balance closes to round-off: the tolerance
+is 1e-12 of the motor energy plus 1 µJ (measured ≤ 1.7e-9 J on 25–56 kJ over 2000 steps).
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ def test_power_balance_closes(case: str) -> None:
     start = p.energy()
     run(p, 2.0, constant(command), ())
     end = p.energy()
-    assert abs(end.residual(start)) <= 1e-4 * abs(end.motor - start.motor) + 0.5
+    assert abs(end.residual(start)) <= 1e-12 * abs(end.motor - start.motor) + 1e-6
     if "slip" in case or "breaks" in case:
         assert end.clutch - start.clutch > 0.05 * (end.motor - start.motor)  # the clutch path was exercised
 

@@ -4,13 +4,14 @@
 # gentle straight drive, scenarios/straight_gentle.yaml).
 sim:
   ros__parameters:
-    rate_hz: 1000.0            # Hz, plant step and publish rate (issue 4 §5: 1 kHz)
-    substeps: 1                # 1, integration substeps per plant step; the driveline step is exact,
-                               #   halving the step moves Scenario I results < 1 % (test_convergence.py)
+    rate_hz: 1000.0            # Hz, plant step and publish rate (1 kHz, the inverters' setpoint frame rate)
+    substeps: 1                # 1, integration substeps per plant step; the driveline step is exact, the rest
+                               #   second order: 1 and 10 substeps agree within 0.3 % on every reported metric
+                               #   (tests/test_step_convergence.py)
     command_timeout: 0.05      # s, no AxleCommand for 50 ms (50 missed cycles) -> zero torque, clutches open
 
     driveline:
-      motor_inertia: 2.74e-4   # kg·m², AMK DD5-14-10-POW rotor (AMK datasheet, DESIGN §5)
+      motor_inertia: 2.74e-4   # kg·m², AMK DD5-14-10-POW rotor (AMK datasheet)
       gear_inertia: 1.6e-4     # kg·m², one side's sun, 3 compound planets, rings R_d/R_o and pinion reflected
                                #   to the motor (estimate: steel gears of module 1 mm at the Table 3 tooth
                                #   numbers; rings ≈ 1.2e-3 and 0.7e-3 kg·m² times k_d², k_o²)
@@ -20,11 +21,11 @@ sim:
       lock_stiffness: 2.0e+5   # N·m/rad, k_c of eq. 49: 1.5 mrad wind-up at the 300 N·m capacity
       lock_damping: 60.0       # N·m·s/rad, c_c of eq. 49: critical damping of the ≈1.1 kHz coupling mode
       inverter_time_constant: 0.005  # s, first-order lag of the realized torque: AMK setpoints arrive every 5 ms
-                               #   on CAN (DESIGN §5) and the current loop adds ≈ 1 ms
+                               #   on CAN and the current loop adds ≈ 1 ms
       regen_fraction: 0.0      # 1, traction quadrant only (paper §5: T_m ≥ 0)
       clutch_open_force: 40.0  # N, below it a clutch neither sticks nor counts as slipping (≈ 3 N·m drag)
 
-    vehicle:                   # Formula SAE electric RWD car, public team/simulator data (DESIGN §5)
+    vehicle:                   # Formula SAE electric RWD car, public team/simulator data
       mass: 275.0              # kg, with driver (TUM/AMZ FSAE models: 270-280 kg)
       yaw_inertia: 120.0       # kg·m², I_z (FSAE: 100-150)
       wheelbase: 1.55          # m (FSAE: 1.53-1.60)
@@ -54,6 +55,8 @@ sim:
       shape_lat: 1.3           # 1, C_y (Pacejka & Bakker 1992 typical lateral shape factor)
       curvature_long: 0.0      # 1, E_x (no curvature shaping)
       curvature_lat: 0.0       # 1, E_y
+      friction_load_sensitivity: 0.0  # 1, p_D of μ(F_z) = μ (1 + p_D (F_z − F_z0)/F_z0); slicks measure −0.1 … −0.3
+                               #   (see the package README: off, the scenarios' μ are the friction at the wheel)
       relaxation_long: 0.12    # m, σ_κ (Pacejka 2012 §7.2: of the order of the tire radius or less)
       relaxation_lat: 0.2      # m, σ_α
       low_speed_damping: 2000.0  # N·s/m, k_Vlow0: damps the wheel-on-tire modes at rest (ζ ≈ 0.9 one wheel, 0.4 locked axle)
