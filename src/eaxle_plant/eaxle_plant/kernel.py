@@ -139,18 +139,34 @@ Quad = tuple[float, float, float, float]
 
 @_compiled
 def loads(p: Array, vx: float, fx_sum: float, fy_sum: float) -> tuple[float, float, float, float]:
-    """Normal loads (fl, fr, rl, rr): weight m g cos θ, downforce, quasi-static pitch and roll transfer."""
+    """Normal loads (fl, fr, rl, rr): weight m g cos θ, downforce, quasi-static pitch and roll transfer.
+
+    ΣF_z = m g cos θ + F_L always, and the roll moment Σ y_i F_z,i = −h ΣF_y is carried exactly
+    (split roll_front : 1 − roll_front between the axles by roll stiffness) as long as the car does
+    not roll over: an axle whose inner wheel lifts carries at most its load times half its track,
+    and hands the excess to the other axle. The pitch transfer h ΣF_x/L is carried until a whole
+    axle lifts.
+    """
     a, b, h_cg = p[P.a], p[P.b], p[P.h_cg]
+    track_f, track_r = p[P.track_f], p[P.track_r]
     lift = p[P.lift] * vx * vx
+    total = p[P.gravity_z] + lift
     front = (p[P.gravity_z] * b - fx_sum * h_cg) / (a + b) + lift * p[P.aero_front]
-    rear = (p[P.gravity_z] * a + fx_sum * h_cg) / (a + b) + lift * (1.0 - p[P.aero_front])
+    front = min(max(front, 0.0), total)
+    rear = total - front
     roll = fy_sum * h_cg
-    dfz_f = p[P.roll_front] * roll / p[P.track_f]
-    dfz_r = (1.0 - p[P.roll_front]) * roll / p[P.track_r]
-    return (
-        max(0.5 * front - dfz_f, 0.0), max(0.5 * front + dfz_f, 0.0),
-        max(0.5 * rear - dfz_r, 0.0), max(0.5 * rear + dfz_r, 0.0),
-    )  # fmt: skip
+    m_f = p[P.roll_front] * roll
+    m_r = roll - m_f
+    cap_f, cap_r = 0.5 * front * track_f, 0.5 * rear * track_r
+    if abs(m_f) > cap_f:  # the front inner wheel lifts: the rear carries the rest
+        m_r += m_f - math.copysign(cap_f, m_f)
+        m_f = math.copysign(cap_f, m_f)
+    if abs(m_r) > cap_r:  # the rear inner wheel lifts: the front carries the rest, up to its own lift
+        m_f = math.copysign(min(abs(m_f + m_r - math.copysign(cap_r, m_r)), cap_f), m_f + m_r)
+        m_r = math.copysign(cap_r, m_r)
+    left_f = min(max(0.5 * front - m_f / track_f, 0.0), front)
+    left_r = min(max(0.5 * rear - m_r / track_r, 0.0), rear)
+    return left_f, front - left_f, left_r, rear - left_r
 
 
 @_compiled
