@@ -2,15 +2,16 @@
 
 Every function numba compiles lives in this one file; the arrays it works on are laid out by
 :mod:`eaxle_plant.layout` and addressed only through its index tuples (``x[X.vx]``, ``p[P.k_d]``,
-``y[Y.fx + i]``), which numba freezes into the machine code as constants. Three functions come
-from eaxle_model and are compiled from eaxle_model's own code: the motor envelope
-``envelope.torque_limit`` and the clutch law ``friction.mu_eq``/``friction.slip_torque``.
+``y[Y.fx + i]``), which numba freezes into the machine code as constants. Four functions are
+compiled from their own modules' code: from eaxle_model the motor envelope
+``envelope.torque_limit`` and the clutch law ``friction.mu_eq``/``friction.slip_torque``, and the
+clutch packs' thermal step ``eaxle_plant.thermal.pack_step``.
 
 The on-disk cache invalidates itself. numba keys a cached function by its own file (modification
 time, size) and bytecode; it would not notice an edit to the eaxle_model functions compiled in or
 to the layouts frozen in. Every function here is therefore compiled with
 :func:`eaxle_plant.jitcache.stamped_njit` under :data:`CACHE_STAMP`, a SHA-256 over the source of
-the eaxle_model modules in :data:`COMPILED_IN` and the layouts' description: a change to any of
+the modules in :data:`COMPILED_IN` and the layouts' description: a change to any of
 them compiles the kernel anew (≈ 3.5 s) on the next import instead of loading stale code.
 
 Arrays (float64, no Python objects in the loop; :mod:`eaxle_plant.plant` packs and reads them):
@@ -57,11 +58,12 @@ from numba.np.unsafe.ndarray import to_fixed_tuple as _to_fixed_tuple
 from numpy.typing import NDArray
 
 from eaxle_model import envelope, friction
+from eaxle_plant import thermal
 from eaxle_plant.jitcache import stamp, stamped_njit
 from eaxle_plant.layout import LAYOUTS, N_AUG, N_INPUT, N_STATE, D, P, U, X, Y
 
-#: The eaxle_model modules whose functions the kernel compiles in.
-COMPILED_IN = (envelope, friction)
+#: The modules whose functions the kernel compiles in.
+COMPILED_IN = (envelope, friction, thermal)
 #: The key of the kernel's cache entries: those modules' source and every layout.
 CACHE_STAMP = stamp(COMPILED_IN, (layout.describe() for layout in LAYOUTS))
 _compiled = stamped_njit(CACHE_STAMP)
@@ -70,6 +72,7 @@ _compiled = stamped_njit(CACHE_STAMP)
 register_jitable(friction.mu_eq)
 torque_limit = _compiled(envelope.torque_limit)
 slip_torque = _compiled(friction.slip_torque)
+pack_step = _compiled(thermal.pack_step)
 
 Array = NDArray[np.float64]
 #: The outputs held over each substep (torques, limits, tire forces and loads, accelerations): the
@@ -726,6 +729,12 @@ def step(
     y[Y.clutch_slip_power_c1] = (x[X.e_clutch_1] - e1) / h
     y[Y.clutch_slip_power_c2] = (x[X.e_clutch_2] - e2) / h
     y[Y.clutch_slip_power] = y[Y.clutch_slip_power_c1] + y[Y.clutch_slip_power_c2]
+    # the packs heated by that power and cooled to the oil, exact for the power held over the step
+    c, ha, oil = p[P.heat_capacity], p[P.heat_transfer], p[P.oil_temperature]
+    x[X.temperature_1], rejected_1 = pack_step(x[X.temperature_1], y[Y.clutch_slip_power_c1], oil, ha, c, h)
+    x[X.temperature_2], rejected_2 = pack_step(x[X.temperature_2], y[Y.clutch_slip_power_c2], oil, ha, c, h)
+    x[X.heat_rejected_1] += rejected_1
+    x[X.heat_rejected_2] += rejected_2
 
     # pose and travelled distance at the plant step
     vx, vy, r = x[X.vx], x[X.vy], x[X.yaw_rate]
@@ -768,6 +777,8 @@ def _outputs(x: Array, p: Array, y: Array, steer: float) -> None:
     y[Y.clutch_energy] = x[X.e_clutch_1] + x[X.e_clutch_2]
     y[Y.clutch_energy_c1] = x[X.e_clutch_1]
     y[Y.clutch_energy_c2] = x[X.e_clutch_2]
+    y[Y.clutch_temperature_c1] = x[X.temperature_1]
+    y[Y.clutch_temperature_c2] = x[X.temperature_2]
     y[Y.clutch_state_c1] = 2.0 if stuck1 else (1.0 if fn1 >= p[P.fn_open] else 0.0)
     y[Y.clutch_state_c2] = 2.0 if stuck2 else (1.0 if fn2 >= p[P.fn_open] else 0.0)
 

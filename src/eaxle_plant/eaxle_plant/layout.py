@@ -8,7 +8,8 @@ to numba), so the lookups cost nothing at run time.
 - :data:`STATE_LAYOUT` (``x``): time, body pose and velocities, front wheel speeds, tire deflections, the
   driveline block (:data:`DRIVELINE_STATE`), motor lag states, realized normal forces, clutch stick
   flags, the previous tire-force sums (for the quasi-static load transfer), energy accumulators,
-  then the actuator delay line (2·n_delay slots, the open-ended tail).
+  the clutch packs' temperatures and rejected heat, then the actuator delay line (2·n_delay slots,
+  the open-ended tail).
 - :data:`PARAM_LAYOUT` (``p``): scalars, the per-wheel road μ, then the driveline transition matrices Φ, Γ
   of the four clutch configurations, then the μ patches (the tail: start[n], end[n], mu_left[n],
   mu_right[n] for n = ``p[P.n_patch]`` patches).
@@ -205,6 +206,10 @@ STATE_LAYOUT = Layout(
         Field("e_clutch_1", "slip energy of C1 (J)"),
         Field("e_clutch_2", "slip energy of C2 (J)"),
         Field("e_shaft_damping", "∫c_s Σφ̇² dt (J)"),
+        Field("temperature_1", "C1 pack temperature (°C)"),
+        Field("temperature_2", "C2 pack temperature (°C)"),
+        Field("heat_rejected_1", "heat C1's pack gave to the oil (J)"),
+        Field("heat_rejected_2", "heat C2's pack gave to the oil (J)"),
         Field("ring_pos", "next slot of the delay line"),
     ],
     tail=Field("ring", "ball-ramp delay line: n_delay commands of C1, then n_delay of C2 (N)"),
@@ -241,6 +246,9 @@ PARAM_LAYOUT = Layout(
         Field("peak_y", "B x at the pure-slip peak, lateral"),
         *_scalars("sigma_x", "sigma_y", "k_vlow", "v_low", "slip_limit"),
         Field("mu", "road μ under each wheel outside the patches", parts=WHEELS),
+        Field("heat_capacity", "C of one clutch pack (J/K)"),
+        Field("heat_transfer", "hA from a pack to the oil (W/K)"),
+        Field("oil_temperature", "T_oil (°C)"),
         Field("n_patch", "number of μ patches"),
         Field("phi", "Φ_c = e^{A_c h} per configuration, row-major", width=N_CONFIG * N_STATE * N_STATE),
         Field("gamma", "Γ_c = ∫₀ʰ e^{A_c s} ds B per configuration, row-major", width=N_CONFIG * N_STATE * N_INPUT),
@@ -277,6 +285,8 @@ OUTPUT_LAYOUT = Layout(
         _axle("clutch_locked_c1", "1.0 while C1 sticks (a bool in the message)"),
         _axle("clutch_locked_c2", "1.0 while C2 sticks (a bool in the message)"),
         *(_axle(f"clutch_{q}{c}") for q in ("slip_power", "energy") for c in ("", "_c1", "_c2")),
+        _axle("clutch_temperature_c1", "C1's pack temperature (thermal.py)"),
+        _axle("clutch_temperature_c2", "C2's pack temperature (thermal.py)"),
         *(_vehicle(n) for n in ("x", "y", "yaw", "vx", "vy", "yaw_rate", "ax", "ay", "steer_angle", "distance")),
         *(_vehicle(q, WHEELS) for q in ("wheel_speed", "normal_load", "slip_ratio", "slip_angle", "fx", "fy", "mu")),
         Field("clutch_state_c1", "0 open, 1 slip, 2 lock (ModeState STATE_* codes)"),

@@ -73,7 +73,7 @@ def lag_mean(tau: float, h: float) -> float:
 def pack(axle: AxleParams, sim: SimParams) -> NDArray[np.float64]:
     """The kernel's parameter vector (``layout.PARAM_LAYOUT``)."""
     r, mo, c = axle.ratios, axle.motor, axle.clutch
-    d, v, t, s = sim.driveline, sim.vehicle, sim.tire, sim.scenario
+    d, v, t, s, th = sim.driveline, sim.vehicle, sim.tire, sim.scenario, sim.clutch_thermal
     h = 1.0 / (sim.rate_hz * sim.substeps)
     phi, gam = transition_matrices(r, d, v.wheel_inertia, h)
     integral, dissipation = step_integrals(r, d, v.wheel_inertia, h)
@@ -102,6 +102,7 @@ def pack(axle: AxleParams, sim: SimParams) -> NDArray[np.float64]:
         "peak_x": peak_input(t.shape_long, t.curvature_long), "peak_y": peak_input(t.shape_lat, t.curvature_lat),
         "sigma_x": t.relaxation_long, "sigma_y": t.relaxation_lat,
         "k_vlow": t.low_speed_damping, "v_low": t.low_speed, "slip_limit": t.slip_limit,
+        "heat_capacity": th.heat_capacity, "heat_transfer": th.heat_transfer, "oil_temperature": th.oil_temperature,
         "mu": s.mu, "n_patch": len(s.patch_start), "phi": phi, "gamma": gam,
         "integral": integral, "dissipation": dissipation,
     }  # fmt: skip
@@ -119,6 +120,7 @@ def initial_state(axle: AxleParams, sim: SimParams) -> NDArray[np.float64]:
     x[X.omega_fl] = x[X.omega_fr] = omega_w
     x[X.driveline + D.omega_wl] = x[X.driveline + D.omega_wr] = omega_w
     x[X.driveline + D.omega_ml] = x[X.driveline + D.omega_mr] = omega_w * r.i_w
+    x[X.temperature_1] = x[X.temperature_2] = sim.clutch_thermal.initial_temperature
     return x
 
 
@@ -141,6 +143,19 @@ class Energy:
             - (self.shaft_damping - start.shaft_damping)
             - (self.stored - start.stored)
         )
+
+
+@dataclasses.dataclass(frozen=True)
+class PackHeat:
+    """Heat account of one clutch pack since the start, J."""
+
+    heat_in: float  # the clutch's slip energy (eq. 48)
+    stored: float  # C (T − T_initial)
+    rejected: float  # ∫ hA (T − T_oil) dt, to the oil
+
+    def residual(self) -> float:
+        """heat in − stored − rejected: zero for a closed balance."""
+        return self.heat_in - self.stored - self.rejected
 
 
 class Plant:
@@ -199,6 +214,19 @@ class Plant:
         v[Y.clutch_locked_c1] = v[Y.clutch_locked_c1] > 0.5
         v[Y.clutch_locked_c2] = v[Y.clutch_locked_c2] > 0.5
         return v[_AXLE_SPAN], v[_VEHICLE_SPAN]
+
+    def pack_heat(self, clutch: int) -> PackHeat:
+        """The heat account of clutch 1 or 2 (thermal.py)."""
+        th = self.sim.clutch_thermal
+        energy, temperature, rejected = (
+            (X.e_clutch_1, X.temperature_1, X.heat_rejected_1) if clutch == 1
+            else (X.e_clutch_2, X.temperature_2, X.heat_rejected_2)
+        )  # fmt: skip
+        return PackHeat(
+            heat_in=float(self.x[energy]),
+            stored=float(th.heat_capacity * (self.x[temperature] - th.initial_temperature)),
+            rejected=float(self.x[rejected]),
+        )
 
     def energy(self) -> Energy:
         """The driveline's energy account now."""

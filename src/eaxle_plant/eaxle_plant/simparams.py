@@ -1,4 +1,4 @@
-"""Parameters of the ``sim`` node: rate, integration, driveline, vehicle, tire, driver, scenario.
+"""Parameters of the ``sim`` node: rate, integration, driveline, clutch heat, vehicle, tire, driver, scenario.
 
 Values live in ``config/sim.yaml`` under ``sim: ros__parameters:`` (ROS 2 parameter format); the
 axle design comes from eaxle_model's ``axle.yaml`` (``/**``, prefix ``axle.``) and is not repeated.
@@ -17,6 +17,7 @@ from eaxle_model.params import build, schema, spec
 from eaxle_plant.driveline import DrivelineParams
 from eaxle_plant.driver import DriverParams
 from eaxle_plant.scenario import ScenarioParams
+from eaxle_plant.thermal import ClutchThermalParams
 from eaxle_plant.tire import TireParams
 from eaxle_plant.vehicle import VehicleParams
 from eaxle_runtime.host import package_file
@@ -33,6 +34,7 @@ class SimParams:
     substeps: int = spec("1", "integration substeps per plant step", 1, 64, read_only=True)
     command_timeout: float = spec("s", "hold the inputs safe when no AxleCommand arrived for this long", 1.0e-4, 10.0)
     driveline: DrivelineParams
+    clutch_thermal: ClutchThermalParams
     vehicle: VehicleParams
     tire: TireParams
     driver: DriverParams

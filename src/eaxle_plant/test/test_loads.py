@@ -27,7 +27,7 @@ V = BASE.sim.vehicle
 
 
 def parameters(grade: float) -> NDArray[np.float64]:
-    p = BASE.p.copy()
+    p: NDArray[np.float64] = BASE.p.copy()
     p[P.gravity_z] = V.mass * GRAVITY * math.cos(grade)
     return p
 

@@ -23,7 +23,7 @@ def implausible(inp: Inputs, p: FaultParams, motor_speed_max: float) -> bool:
     """A non-finite input, or one outside its physical range."""
     total = (
         inp.v_x + inp.slip_rl + inp.slip_rr + inp.fx_rl + inp.fx_rr + inp.fz_rl + inp.fz_rr
-        + inp.omega_m_left + inp.omega_m_right + inp.slip_c1 + inp.slip_c2 + inp.energy_c1 + inp.energy_c2
+        + inp.omega_m_left + inp.omega_m_right + inp.slip_c1 + inp.slip_c2 + inp.temperature_c1 + inp.temperature_c2
         + inp.torque_request + inp.delta_tw_request + inp.delta_tw_max_mode1 + inp.delta_tw_max_mode2a
     )  # fmt: skip
     if not math.isfinite(total):  # NaN or ±inf anywhere (the ranges below keep the sum finite)

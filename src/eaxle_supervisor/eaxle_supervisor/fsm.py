@@ -1,4 +1,4 @@
-"""The Mode 1/2A/2B/3 state machine as a pure step function (paper Table 2; issue 5 §1).
+"""The Mode 1/2A/2B/3 state machine as a pure step function (paper Table 2).
 
 ``Supervisor(params).step(state, inputs, dt) → (state, outputs)`` reads nothing else and changes
 nothing: the node calls it at its rate with the latest inputs. It is table-driven: for the current
@@ -15,7 +15,6 @@ a low speed; the dual lock needs standstill.
 from __future__ import annotations
 
 import inspect
-import math
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -63,7 +62,7 @@ TRANSITIONS: tuple[Transition, ...] = (
         (S, guards.fault, "fault"),
         (S, guards.forced_safe, "forced SAFE"),
         (M1, guards.forced_elsewhere, "forced change: release first"),
-        (M1, guards.overheated, "clutch heat limit"),
+        (M1, guards.overheated, "clutch temperature limit"),
         (M1, guards.near_stick, "clutch slip near stick"),
         (M1, guards.request_fits, "TV request fits Mode 1", True),
         (M1, guards.too_slow_for_tv, "below the 2A speed", True),
@@ -118,9 +117,8 @@ class Supervisor:
         """Advance by ``dt`` seconds with the latest inputs."""
         p = self.params
         time = state.time + dt
-        decay = math.exp(-dt / p.thermal.time_constant)
-        heat_c1 = thermal.update(state.heat_c1, inp.energy_c1, decay, p.thermal)
-        heat_c2 = thermal.update(state.heat_c2, inp.energy_c2, decay, p.thermal)
+        heat_c1 = thermal.update(state.heat_c1, inp.temperature_c1, p.thermal)
+        heat_c2 = thermal.update(state.heat_c2, inp.temperature_c2, p.thermal)
         fault = faults.detect(inp, time, p.faults, self._speed_max)
         clear_time = state.clear_time + dt if fault == Fault.NONE else 0.0
         side = splitmu.gripping_side(inp, p.split_mu) if fault == Fault.NONE else Clutch.NONE

@@ -78,9 +78,9 @@ def forced_lock(ctx: Context) -> Clutch | None:
 
 
 def forced_slip(ctx: Context) -> Clutch | None:
-    """2A forced with C1/C2; clutches released."""
+    """2A forced with C1/C2; clutches released; the clutch not hot."""
     clutch = _forced(ctx, Mode.MODE_2A)
-    return clutch if clutch is not None and ctx.released else None
+    return clutch if clutch is not None and ctx.released and not _hot(ctx, clutch) else None
 
 
 def split_mu(ctx: Context) -> Clutch | None:
@@ -124,8 +124,9 @@ def forced_elsewhere(ctx: Context) -> Clutch | None:
 
 
 def overheated(ctx: Context) -> Clutch | None:
-    """Automatic; the slipping clutch's heat estimate is over `thermal.energy_limit`."""
-    return Clutch.NONE if ctx.auto and _hot(ctx, ctx.state.clutch) else None
+    """The slipping clutch is hot: its temperature has reached `thermal.temperature_limit` − `thermal.leave_margin`
+    (also when forced; it stays hot until below the limit − `thermal.resume_margin`)."""
+    return Clutch.NONE if _hot(ctx, ctx.state.clutch) else None
 
 
 def near_stick(ctx: Context) -> Clutch | None:

@@ -68,11 +68,14 @@ class TvSaturationParams:
 
 @schema
 class ThermalParams:
-    """First-order heat estimate of each clutch from its slip energy (eq. 48)."""
+    """Over-temperature protection of the clutch packs (AxleState.clutch_temperature_c1/c2)."""
 
-    time_constant: float = spec("s", "cooling time constant of the estimate", 0.1, 3600.0)
-    energy_limit: float = spec("J", "2A is left (and refused) above this estimate", 1.0, 1.0e8)
-    reenable_fraction: float = spec("1", "... until the estimate falls below this fraction of the limit", 0.0, 1.0)
+    temperature_limit: float = spec("°C", "the packs' temperature limit", 20.0, 400.0)
+    leave_margin: float = spec("K", "2A is left and refused from this far below the limit", 0.0, 200.0)
+    resume_margin: float = spec("K", "... until the pack has cooled this far below the limit", 0.0, 300.0)
+
+    def __post_init__(self) -> None:
+        _ordered("thermal", "leave_margin", self.leave_margin, "resume_margin", self.resume_margin)
 
 
 @schema

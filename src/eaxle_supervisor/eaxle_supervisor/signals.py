@@ -28,8 +28,8 @@ class Inputs(NamedTuple):
     omega_m_right: float
     slip_c1: float  # Δω_c1 = ω_dL − ω_oR (eq. 47), rad/s
     slip_c2: float  # Δω_c2 = ω_dR − ω_oL, rad/s
-    energy_c1: float  # slip energy of C1 since the start, J
-    energy_c2: float  # slip energy of C2 since the start, J
+    temperature_c1: float  # AxleState.clutch_temperature_c1, pack temperature of C1, °C
+    temperature_c2: float  # AxleState.clutch_temperature_c2, °C
     torque_request: float  # DriverInput.torque_request, T_Σ*, N·m
     park_request: bool  # DriverInput.park_request
     delta_tw_request: float  # TvStatus.delta_tw_request, ΔT_w*, N·m

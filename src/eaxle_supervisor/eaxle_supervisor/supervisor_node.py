@@ -1,4 +1,4 @@
-"""The ``supervisor`` node: the latest inputs → :meth:`Supervisor.step` → ModeState (issue 5 §4).
+"""The ``supervisor`` node: the latest inputs → :meth:`Supervisor.step` → ModeState.
 
 Every ``1/rate_hz`` it samples the latest ``/eaxle/axle_state``, ``/eaxle/vehicle_state``,
 ``/eaxle/driver_input`` and ``/eaxle/tv_status`` (their ages feed the timeout check) and the faults
@@ -140,8 +140,8 @@ class SupervisorNode:
             omega_m_right=a.motor_speed_right if a else 0.0,
             slip_c1=a.clutch_slip_speed_c1 if a else 0.0,
             slip_c2=a.clutch_slip_speed_c2 if a else 0.0,
-            energy_c1=a.clutch_energy_c1 if a else 0.0,
-            energy_c2=a.clutch_energy_c2 if a else 0.0,
+            temperature_c1=a.clutch_temperature_c1 if a else 0.0,
+            temperature_c2=a.clutch_temperature_c2 if a else 0.0,
             torque_request=d.torque_request if d else 0.0,
             park_request=bool(d.park_request) if d else False,
             delta_tw_request=t.delta_tw_request if t else 0.0,
@@ -155,6 +155,7 @@ class SupervisorNode:
     def tick(self) -> None:
         """One step of the mode logic; ModeState out, and /diagnostics when due."""
         now = self.host.now_ns()
+        was_hot = self.hot()
         self.state, out = self.supervisor.step(self.state, self.inputs(now), self.period)
         header = self._header(now)
         self.pub_mode.publish(
@@ -169,6 +170,7 @@ class SupervisorNode:
             out.active_clutch,
             out.fault,
         )
+        changed = changed or self.hot() != was_hot
         if changed or (now - self.last_diag_ns) * NS >= self.p.diagnostics_period - 1e-9:
             self.publish_diagnostics(header, out)
             self.last_diag_ns = now
@@ -176,10 +178,19 @@ class SupervisorNode:
             self.host.logger.warning(f"MODE_SAFE: fault {out.fault.name}")
         self.last_out = out
 
+    def hot(self) -> bool:
+        """A clutch is over its temperature threshold (2A refused)."""
+        return self.state.heat_c1.hot or self.state.heat_c2.hot
+
     def publish_diagnostics(self, header: Any, out: Outputs) -> None:
-        """The supervisor's own status: ERROR in SAFE for a fault, WARN while forced, OK otherwise."""
+        """Its own status: ERROR in SAFE for a fault, WARN while a clutch is hot or while forced, OK otherwise."""
+        hot = [f"C{i} {h.temperature:.1f} °C" for i, h in ((1, self.state.heat_c1), (2, self.state.heat_c2)) if h.hot]
         if out.mode == Mode.SAFE and out.fault != Fault.NONE:
             level, message = self._levels["ERROR"], f"MODE_SAFE: fault {out.fault.name}"
+        elif hot:
+            limit = self.p.thermal.temperature_limit
+            message = f"Mode {out.mode.label}: clutch hot ({', '.join(hot)}; limit {limit:g} °C), 2A refused"
+            level = self._levels["WARN"]
         elif out.forced:
             level, message = self._levels["WARN"], f"Mode {out.mode.label} (forced): {out.reason}"
         else:
@@ -192,6 +203,8 @@ class SupervisorNode:
             kv("fault", out.fault.name),
             kv("forced", str(out.forced).lower()),
             kv("time_in_mode", f"{out.time_in_mode:.3f}"),
+            kv("clutch_temperature_c1", f"{self.state.heat_c1.temperature:.1f}"),
+            kv("clutch_temperature_c2", f"{self.state.heat_c2.temperature:.1f}"),
         ]
         status = self._status(level, self.host.name, message, "eaxle_supervisor", values)
         self.pub_diag.publish(self._array(header, [status]))

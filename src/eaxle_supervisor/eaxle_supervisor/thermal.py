@@ -1,10 +1,14 @@
-"""A first-order heat estimate of a slipping clutch from its slip energy (eq. 48).
+"""Clutch over-temperature protection from the packs' temperatures the plant publishes.
 
-The paper records P_slip only for energy accounting (§4.4); the estimate here is the simplest
-protection that keeps Mode 2A from running a pack without limit: Q̇ = P_slip − Q/τ, taken from the
-increments of the plant's cumulative slip energy so that it does not depend on the sampling rate.
-Above ``energy_limit`` the clutch is "hot" and stays so until Q falls below
-``reenable_fraction``·limit. It stands in for a real pack-temperature model.
+Each wet pack's temperature is a state of the plant (a lumped thermal model heated by the slip
+power of eq. 48 and cooled to the axle oil, ``eaxle_plant.thermal``), published in AxleState
+``clutch_temperature_c1/c2`` — on a car, the clutch actuator's controller computes it from the same
+slip power and the oil temperature. The supervisor acts on that one temperature: a clutch is hot
+from ``temperature_limit − leave_margin`` (2A is left and refused, with a WARN on /diagnostics) until
+it has cooled below ``temperature_limit − resume_margin``. The margin leaves room for the release
+(the ball ramp's dead time and lag) so that the pack stays below its limit. A temperature that is
+not a finite number counts as hot. Stale temperatures need no handling here: an AxleState older than
+the input timeout is a fault, and SAFE opens both clutches.
 """
 
 from __future__ import annotations
@@ -16,21 +20,16 @@ from eaxle_supervisor.params import ThermalParams
 
 
 class Heat(NamedTuple):
-    """One clutch's estimate."""
+    """One clutch's thermal state as the supervisor sees it."""
 
-    stored: float = 0.0  # Q, J
-    last_energy: float = math.nan  # the last cumulative slip energy seen (NaN before the first), J
+    temperature: float = 0.0  # the last pack temperature read, °C
     hot: bool = False
 
 
-def update(heat: Heat, energy: float, decay: float, p: ThermalParams) -> Heat:
-    """Add the slip energy since the last step and let ``decay`` = exp(−Δt/τ) of the heat go.
-
-    A non-finite reading changes nothing; a falling one (a plant restart) only moves the baseline.
-    """
-    if not math.isfinite(energy):
-        return heat
-    added = energy - heat.last_energy if energy >= heat.last_energy else 0.0
-    stored = heat.stored * decay + added
-    hot = stored > p.energy_limit or (heat.hot and stored > p.reenable_fraction * p.energy_limit)
-    return Heat(stored, energy, hot)
+def update(heat: Heat, temperature: float, p: ThermalParams) -> Heat:
+    """The new state after reading ``temperature`` (°C): hot from limit − leave margin down to limit − resume margin."""
+    if not math.isfinite(temperature):
+        return Heat(temperature, True)
+    leave = p.temperature_limit - p.leave_margin
+    resume = p.temperature_limit - p.resume_margin
+    return Heat(temperature, temperature >= leave or (heat.hot and temperature > resume))

@@ -67,26 +67,23 @@ def test_plausible_sample_and_each_implausible_value() -> None:
         assert implausible(replaced(ok, **{field: value}), P, w_max), field
 
 
-@given(st.floats(0.0, 2e4), st.floats(1.0, 100.0))
-def test_heat_estimate_settles_at_power_times_time_constant(power: float, dt: float) -> None:
-    """Q̇ = P − Q/τ: under constant slip power the estimate settles at P·τ (exactly, as a geometric sum)."""
+@given(st.lists(st.floats(-40.0, 300.0), min_size=1, max_size=50))
+def test_hot_between_the_leave_and_resume_temperatures(temperatures: list[float]) -> None:
+    """Hot from limit − leave margin, and still hot until below limit − resume margin (hysteresis)."""
     p = PARAMS.thermal
-    decay = math.exp(-dt / p.time_constant)
-    heat = thermal.update(thermal.Heat(), 0.0, decay, p)
-    energy = 0.0
-    for _ in range(round(50 * p.time_constant / dt)):
-        energy += power * dt
-        heat = thermal.update(heat, energy, decay, p)
-    assert heat.stored == pytest.approx(power * dt / (1.0 - decay), rel=1e-6)
-    assert heat.stored == pytest.approx(power * p.time_constant, rel=dt / p.time_constant)
-    assert heat.hot == (heat.stored > p.energy_limit)
+    leave, resume = p.temperature_limit - p.leave_margin, p.temperature_limit - p.resume_margin
+    heat = thermal.Heat()
+    for t in temperatures:
+        was = heat.hot
+        heat = thermal.update(heat, t, p)
+        assert heat.temperature == t
+        assert heat.hot == (t >= leave or (was and t > resume))
 
 
-def test_heat_ignores_a_restart_and_nan() -> None:
+def test_an_unknown_temperature_is_hot() -> None:
     p = PARAMS.thermal
-    heat = thermal.Heat(100.0, 5000.0, False)
-    assert thermal.update(heat, 10.0, 1.0, p) == thermal.Heat(100.0, 10.0, False)
-    assert thermal.update(heat, math.nan, 1.0, p) == heat
+    assert thermal.update(thermal.Heat(), math.nan, p).hot and thermal.update(thermal.Heat(), math.inf, p).hot
+    assert not thermal.update(thermal.Heat(), 20.0, p).hot
 
 
 def test_set_mode_requests() -> None:

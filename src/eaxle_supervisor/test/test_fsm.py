@@ -146,18 +146,25 @@ def test_2a_leaves_near_stick_at_once() -> None:
     assert outs[0].mode == Mode.MODE_1 and outs[0].reason == "clutch slip near stick"
 
 
-def test_2a_heat_limit_and_cool_down() -> None:
-    """Slip energy beyond the limit ends 2A; it comes back only after cooling below the re-enable fraction."""
+@pytest.mark.parametrize("forced_2a", [False, True])
+def test_2a_temperature_limit_and_cool_down(forced_2a: bool) -> None:
+    """A pack at limit − leave margin ends 2A (forced too); 2A comes back only below limit − resume margin."""
     p = PARAMS.thermal
-    state, _ = run(hold(sample(20.0, delta_tw_request=-150.0), 0.2))
-    hot = sample(20.0, delta_tw_request=-150.0, energy=1.01 * p.energy_limit)
+    turn = sample(20.0, delta_tw_request=-150.0)
+    if forced_2a:
+        turn = turn._replace(forced=forced(Mode.MODE_2A, Clutch.C1))
+    state, outs = run(hold(turn, 0.2))
+    assert outs[-1].mode == Mode.MODE_2A
+    warm = turn._replace(temperature_c1=p.temperature_limit - p.leave_margin - 0.01)
+    state, outs = run([warm], state)
+    assert outs[0].mode == Mode.MODE_2A  # not yet
+    hot = turn._replace(temperature_c1=p.temperature_limit - p.leave_margin)
     state, outs = run([hot], state)
-    assert outs[0].mode == Mode.MODE_1 and outs[0].reason == "clutch heat limit"
-    # Q decays as exp(−t/τ): below reenable_fraction·limit after τ·ln(1.01/fraction)
-    t_cool = p.time_constant * math.log(1.01 / p.reenable_fraction)
-    state, outs = run(hold(hot, 0.95 * t_cool), state)
+    assert outs[0].mode == Mode.MODE_1 and outs[0].reason == "clutch temperature limit"
+    cooling = turn._replace(temperature_c1=p.temperature_limit - p.resume_margin + 0.01)
+    state, outs = run(hold(cooling, 1.0), state)
     assert set(modes(outs)) == {Mode.MODE_1}
-    state, outs = run(hold(hot, 0.1 * t_cool), state)
+    state, outs = run(hold(turn._replace(temperature_c1=p.temperature_limit - p.resume_margin), 0.5), state)
     assert Mode.MODE_2A in modes(outs)
 
 

@@ -29,7 +29,7 @@ class Segment(NamedTuple):
     inp: Inputs
     steps: int
     silent: bool  # no message arrives during the segment: the input age grows
-    energy_rate: float  # W of slip power on both clutches
+    temperature: float  # °C of both clutch packs
 
 
 forced_targets = st.sampled_from(
@@ -65,8 +65,9 @@ def segments(draw: st.DrawFn) -> Segment:
         forced=draw(forced_targets),
     )
     if draw(st.integers(0, 19)) == 0:
-        inp = replaced(inp, **{draw(st.sampled_from(["v_x", "slip_c1", "torque_request", "energy_c1"])): math.nan})
-    return Segment(inp, draw(st.integers(1, 60)), draw(st.integers(0, 14)) == 0, draw(st.sampled_from([0.0, 1e4, 1e6])))
+        inp = replaced(inp, **{draw(st.sampled_from(["v_x", "slip_c1", "torque_request", "temperature_c1"])): math.nan})
+    temperature = draw(st.sampled_from([80.0, 80.0, 160.0, 175.0, 250.0]))
+    return Segment(inp, draw(st.integers(1, 60)), draw(st.integers(0, 14)) == 0, temperature)
 
 
 def faulty(inp: Inputs, time: float) -> bool:
@@ -90,7 +91,6 @@ def test_safety_properties(plan: list[Segment]) -> None:
     sup = Supervisor(PARAMS)
     state = sup.initial()
     time = 0.0
-    energy = 0.0
     last_fault = -math.inf  # time of the last faulty input
     open_since: float | None = None  # time since a clutch was last engaged (None: never engaged)
     previous = None
@@ -98,11 +98,10 @@ def test_safety_properties(plan: list[Segment]) -> None:
         age = 0.001
         for _ in range(seg.steps):
             time += DT
-            energy += seg.energy_rate * DT
             age = age + DT if seg.silent else 0.001
-            inp = seg.inp._replace(input_age=age, energy_c1=energy, energy_c2=energy)
-            if math.isnan(seg.inp.energy_c1):
-                inp = inp._replace(energy_c1=math.nan)
+            inp = seg.inp._replace(input_age=age, temperature_c1=seg.temperature, temperature_c2=seg.temperature)
+            if math.isnan(seg.inp.temperature_c1):
+                inp = inp._replace(temperature_c1=math.nan)
             state, out = sup.step(state, inp, DT)
             event(f"mode {out.mode.label}")
             # every output is a valid code
@@ -119,6 +118,10 @@ def test_safety_properties(plan: list[Segment]) -> None:
                 assert out.active_clutch == Clutch.NONE and out.clutch_state == ClutchState.OPEN
             if out.mode in (Mode.MODE_2A, Mode.MODE_2B):
                 assert out.active_clutch in (Clutch.C1, Clutch.C2)
+            # no slipping clutch at or over its leave temperature (forced or not)
+            if out.mode == Mode.MODE_2A:
+                temperature = inp.temperature_c1 if out.active_clutch == Clutch.C1 else inp.temperature_c2
+                assert temperature < PARAMS.thermal.temperature_limit - PARAMS.thermal.leave_margin
             # a fault reaches SAFE on the step its input shows it (bound: its detection time + one step)
             if faulty(inp, time):
                 last_fault = time

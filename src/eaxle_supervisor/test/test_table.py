@@ -40,7 +40,7 @@ def test_every_row_fires_in_some_scenario() -> None:
     turn = sample(20.0, delta_tw_request=-150.0)
     park = sample(0.0, park_request=True, torque_request=0.0)
     neutral = sample(20.0, torque_request=0.0)
-    hot = turn._replace(energy_c1=2 * PARAMS.thermal.energy_limit)
+    hot = turn._replace(temperature_c1=PARAMS.thermal.temperature_limit)
     w_top = PARAMS.axle.motor.speed_max
     scenarios = [
         [sample(20.0, diagnostic=Fault.MOTOR), *hold(neutral, 1.0)],  # fault, recovered

@@ -25,6 +25,14 @@ sim:
       regen_fraction: 0.0      # 1, traction quadrant only (paper §5: T_m ≥ 0)
       clutch_open_force: 40.0  # N, below it a clutch neither sticks nor counts as slipping (≈ 3 N·m drag)
 
+    clutch_thermal:            # one wet multi-plate pack per clutch, lumped (eaxle_plant/thermal.py); plausible values
+                               #   for a 300 N·m pack of ≈ 100 mm plates, ranges for such packs in brackets
+      heat_capacity: 400.0     # J/K, C: ≈ 0.7 kg of steel plates, hub and basket share (460 J/(kg·K)) plus ≈ 0.04 kg of
+                               #   oil in the pack (1.9 kJ/(kg·K)) [200-1000]
+      heat_transfer: 25.0      # W/K, hA: ≈ 0.03 m² of wetted plate face at h ≈ 800 W/(m²·K) with splash and groove
+                               #   flow [10-200]; τ = C/hA = 16 s; 3.2 kW of slip (2A at 80 km/h) settles 128 K over the oil
+      oil_temperature: 80.0    # °C, T_oil: axle oil at operating temperature [60-110]
+      initial_temperature: 80.0  # °C, the packs start at the oil temperature
     vehicle:                   # Formula SAE electric RWD car, public team/simulator data
       mass: 275.0              # kg, with driver (TUM/AMZ FSAE models: 270-280 kg)
       yaw_inertia: 120.0       # kg·m², I_z (FSAE: 100-150)

@@ -3,7 +3,7 @@
 # Reasons for each value: src/eaxle_supervisor/README.md.
 supervisor:
   ros__parameters:
-    rate_hz: 100.0              # Hz, step and ModeState rate (issue 5 §4)
+    rate_hz: 100.0              # Hz, step and ModeState rate
     diagnostics_period: 1.0     # s, own /diagnostics status (also sent at every mode or fault change)
     forced_mode: auto           # auto | SAFE | 1 | 2A | 2B | 3 (the paper's fixed-mode comparisons)
     forced_clutch: C1           # C1 | C2, the clutch of a forced 2A or 2B
@@ -33,10 +33,12 @@ supervisor:
       speed_hysteresis: 1.0     # m/s
       slip_enter: 10.0          # rad/s, > 3× the Stribeck speed (3 rad/s, axle.yaml): far from stick
       slip_exit: 5.0            # rad/s
-    thermal:
-      time_constant: 60.0       # s, cooling of the wet pack (placeholder for a thermal model)
-      energy_limit: 500000.0    # J; Scenario II's 2A slips 1.6-3.1 kW (≈ 25 kJ over its 8 s window)
-      reenable_fraction: 0.5    # 1
+    thermal:                    # the packs' temperatures come from AxleState (the plant's lumped model, sim.clutch_thermal)
+      temperature_limit: 180.0  # °C, wet pack with paper-based friction plates: bulk temperature limit ≈ 180-200 °C
+                                #   (glazing of the friction material, ATF oxidation above ≈ 150-180 °C)
+      leave_margin: 10.0        # K: 2A is left (and refused) from 170 °C; the release (T_d + 3 τ_a ≈ 0.1 s) adds
+                                #   < 1 K at the 3.2 kW of Scenario II (8 K/s on a 400 J/K pack), so the pack stays below 180
+      resume_margin: 40.0       # K: 2A again once the pack is below 140 °C
     faults:
       input_timeout: 0.05       # s; inputs arrive at 1 kHz (plant) and 1 kHz (allocator)
       startup_grace: 1.0        # s for the first message of every input
