@@ -1,7 +1,8 @@
 """Step choice: halving the integration step moves the Scenario I results by less than the stated tolerances.
 
 Tolerances: peak high-μ wheel torque 0.5 %, escape time one plant step (1 ms), speed after 1 s 0.1 %.
-Measured: 0.07 %, 0 ms and 0.02 % (Mode 2B), 0 %, 0 ms and 0.02 % (Mode 1).
+Measured: 0.07 %, 0 ms and 0.001 % (Mode 2B), 0 %, 0 ms and 0.0002 % (Mode 1). The closed-loop runs
+of every shipped scenario are compared at 1 and 10 substeps in ``tests/test_step_convergence.py``.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from eaxle_model.modes import Fault
 from eaxle_supervisor.params import FaultParams
 from eaxle_supervisor.signals import Inputs
 
-#: diagnostic_msgs/DiagnosticStatus levels (DESIGN §8).
+#: diagnostic_msgs/DiagnosticStatus levels.
 ERROR = 2
 STALE = 3
 

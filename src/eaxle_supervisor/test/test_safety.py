@@ -1,4 +1,4 @@
-"""Safety properties of the mode logic over random input sequences (hypothesis, issue 5 §1).
+"""Safety properties of the mode logic over random input sequences (hypothesis).
 
 Each example is a list of segments; a segment holds one input regime (speed, slips, requests,
 faults, forced mode, missing messages) for a random number of steps. Every step is checked.
