@@ -6,7 +6,7 @@ sim:
   ros__parameters:
     rate_hz: 1000.0            # Hz, plant step and publish rate (1 kHz, the inverters' setpoint frame rate)
     substeps: 1                # 1, integration substeps per plant step; the driveline step is exact, the rest
-                               #   second order: 1 and 10 substeps agree within 0.3 % on every reported metric
+                               #   second order: 1 and 10 substeps agree within 0.5 % on every reported metric
                                #   (tests/test_step_convergence.py)
     command_timeout: 0.05      # s, no AxleCommand for 50 ms (50 missed cycles) -> zero torque, clutches open
 
