@@ -17,7 +17,6 @@ that step) and advances no timer: the state stays finite whatever the inputs.
 from __future__ import annotations
 
 import inspect
-import math
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -65,7 +64,7 @@ TRANSITIONS: tuple[Transition, ...] = (
         (S, guards.fault, "fault"),
         (S, guards.forced_safe, "forced SAFE"),
         (M1, guards.forced_elsewhere, "forced change: release first"),
-        (M1, guards.overheated, "clutch heat limit"),
+        (M1, guards.overheated, "clutch temperature limit"),
         (M1, guards.near_stick, "clutch slip near stick"),
         (M1, guards.request_fits, "TV request fits Mode 1", True),
         (M1, guards.too_slow_for_tv, "below the 2A speed", True),
@@ -122,9 +121,8 @@ class Supervisor:
         step = dt if faults.valid_step(dt) else 0.0  # a bad dt is a fault (faults.detect) and advances no timer
         time = state.time + step
         fault = faults.detect(inp, dt, time, p.faults, self._speed_max)
-        decay = math.exp(-step / p.thermal.time_constant)
-        heat_c1 = thermal.update(state.heat_c1, inp.energy_c1, decay, p.thermal)
-        heat_c2 = thermal.update(state.heat_c2, inp.energy_c2, decay, p.thermal)
+        heat_c1 = thermal.update(state.heat_c1, inp.temperature_c1, p.thermal)
+        heat_c2 = thermal.update(state.heat_c2, inp.temperature_c2, p.thermal)
         clear_time = state.clear_time + step if fault == Fault.NONE else 0.0
         side = splitmu.gripping_side(inp, p.split_mu) if fault == Fault.NONE else Clutch.NONE
         split_time = _held(side, state.split_side, state.split_time, step)

@@ -54,7 +54,7 @@ class SupervisorNode:
         self.faults = DiagnosticFaults(p.faults, ignore_prefix=host.name)
         self.period = 1.0 / p.rate_hz
         self.start_ns = host.now_ns()
-        self.report = StatusReport(host.name, p.diagnostics_period, host.now_ns())
+        self.report = StatusReport(host.name, p.diagnostics_period, host.now_ns(), p.thermal.temperature_limit)
         self.pub_mode = MODE.advertise(host)
         self.diagnostics = Diagnostics(host, HARDWARE_ID)
         self.latest = Latest(host, (AXLE_STATE, VEHICLE_STATE, DRIVER_INPUT, TV_STATUS))
@@ -89,7 +89,7 @@ class SupervisorNode:
                                    fault=int(out.fault), forced=out.forced, time_in_mode=out.time_in_mode,
                                    reason=out.reason)
         )  # fmt: skip
-        status = self.report.update(now, out)
+        status = self.report.update(now, out, (self.state.heat_c1, self.state.heat_c2))
         if status is not None:
             self.diagnostics.publish([status])
             if status.level == ERROR and self.report.changed:

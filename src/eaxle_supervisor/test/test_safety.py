@@ -90,6 +90,29 @@ def test_the_monitor_catches_a_lock_reversing_beyond_the_limit() -> None:
     assert violated == {"no_lock_above_the_lock_speed", "lock_engages_slow_or_synchronous"}
 
 
+def test_the_monitor_catches_a_slip_on_a_hot_clutch() -> None:
+    """2A on C1 at the leave temperature is a violation, and so it stays until C1 has cooled to the resume
+    temperature; 2A on the cold C2 meanwhile is none."""
+    t = PARAMS.thermal
+    leave, resume = t.temperature_limit - t.leave_margin, t.temperature_limit - t.resume_margin
+    monitor = Monitor(PARAMS)
+    sup = Supervisor(PARAMS)
+    state, out = sup.step(sup.initial(), sample(10.0), DT)
+    slip = out._replace(mode=Mode.MODE_2A, clutch_state=ClutchState.SLIP)
+
+    def flagged(temperature_c1: float, clutch: Clutch) -> bool:
+        inp = sample(10.0, temperature_c1=temperature_c1, temperature_c2=80.0)
+        violated = monitor.observe(inp, DT, state, slip._replace(active_clutch=clutch))
+        return safety.no_slip_on_a_hot_clutch in violated
+
+    assert not flagged(leave - 0.01, Clutch.C1)
+    assert flagged(leave, Clutch.C1)
+    assert flagged(resume + 0.01, Clutch.C1)
+    assert not flagged(resume + 0.01, Clutch.C2)
+    assert not flagged(resume, Clutch.C1)
+    assert flagged(math.nan, Clutch.C1)
+
+
 def test_the_monitor_expects_safe_for_a_nan_age_and_a_nan_dt() -> None:
     """Mode 1 on a step with a NaN input age, or with a NaN dt, is a violation (the unfixed supervisor's output)."""
     monitor = Monitor(PARAMS)
