@@ -1,12 +1,13 @@
-"""The paper's run figures drawn from recorded runs, runs of one scenario overlaid (issue 8 §2).
+"""The paper's run figures drawn from recorded runs, runs of one scenario overlaid.
 
 Scenario I: Fig. 10 (speed with v_e; high-μ wheel torque / T_0 with A = 1 and A = 1 + λ; rear
 longitudinal tire forces; wheel torques with T_0 and (1 + λ)·T_0) and Fig. 11 (motor torques and
 limits). Scenario II: Fig. 12 (steering and speed), Fig. 13 (yaw rate against the reference),
 Fig. 16 (ΔT_w and T_Σ), Fig. 21 (motor torques and the envelope); Scenario II figures run on
 τ = t − time_offset with the evaluation window shaded and the step instant dashed, as the paper
-draws them. Every scenario also gets the clutch torques against their capacity and the run's
-(T_Σ, ΔT_w) trajectory over the Mode 1 and Mode 2A feasible sets of Fig. 7.
+draws them. Every scenario also gets the clutch torques against their capacity, the clutch packs'
+temperatures against the supervisor's limit, and the run's (T_Σ, ΔT_w) trajectory over the Mode 1
+and Mode 2A feasible sets of Fig. 7.
 
 matplotlib's object API only (no pyplot): headless everywhere.
 """
@@ -25,6 +26,8 @@ from numpy.typing import NDArray
 from eaxle_analysis.design_figures import draw_boundaries
 from eaxle_analysis.results import RunResult
 from eaxle_analysis.run import Run
+from eaxle_analysis.runinfo import thermal_limits
+from eaxle_analysis.signals import ClutchTemperatureSignals, MissingData
 from eaxle_analysis.timeseries import window_mask
 from eaxle_model.boundaries import mode2a_knee
 
@@ -197,6 +200,35 @@ def figure_clutches(trs: Sequence[Trace], path: Path) -> Plot | None:
     return _save(fig, path, "Clutch torques against capacity (eq. 41)")
 
 
+def figure_clutch_temperatures(trs: Sequence[Trace], path: Path) -> Plot | None:
+    """The packs' temperatures of C1 and C2 over time against the supervisor's limit, leave and resume temperatures
+    (the first run's ``thermal.*`` parameters); runs recorded without the temperatures are left out."""
+    usable = []
+    for tr in trs:
+        try:
+            usable.append((tr, ClutchTemperatureSignals.from_tables(tr.run.bag.tables)))
+        except MissingData:
+            continue
+    if not usable:
+        return None
+    fig, (c1, c2) = _figure(1, 2, "Clutch pack temperatures")
+    for tr, temp in usable:
+        t = tr.time(temp.t)
+        c1.plot(t, temp.clutch_temperature_c1, color=tr.color, label=tr.label)
+        c2.plot(t, temp.clutch_temperature_c2, color=tr.color, label=tr.label)
+        _marks(c1, tr)
+        _marks(c2, tr)
+    limits = thermal_limits(usable[0][0].run.info.parameters)
+    for ax, name in ((c1, "C1 (d_L ↔ o_R)"), (c2, "C2 (d_R ↔ o_L)")):
+        if limits is not None:
+            ax.axhline(limits.limit, color="k", lw=1.2, label=f"limit {limits.limit:g} °C")
+            ax.axhline(limits.leave, color="k", ls="--", lw=1, label=f"2A left from {limits.leave:g} °C")
+            ax.axhline(limits.resume, color="0.4", ls=":", lw=1, label=f"2A resumes below {limits.resume:g} °C")
+        ax.set(title=name, xlabel=_time_label(usable[0][0].kind, [u[0] for u in usable]), ylabel="temperature (°C)")
+    title = "Clutch pack temperatures" + ("" if limits else " (the runs carry no supervisor limit)")
+    return _save(fig, path, title)
+
+
 def figure_boundary(trs: Sequence[Trace], path: Path) -> Plot | None:
     """The runs' (T_Σ, ΔT_w) over the Mode 1 and Mode 2A feasible sets (paper Fig. 7, eqs. 23, 30)."""
     usable = [tr for tr in trs if tr.run.axle is not None]
@@ -300,6 +332,7 @@ def _drawers(kind: str | None) -> list[tuple[str, Drawer]]:
             ("fig10_escape", figure_escape),
             ("fig11_motors", lambda trs, p: figure_motors(trs, p, "Scenario I: motor torques and limits (Fig. 11)")),
             ("clutches", figure_clutches),
+            ("clutch_temperatures", figure_clutch_temperatures),
             ("fig07_trajectory", figure_boundary),
         ]
     if kind == "window":
@@ -309,11 +342,13 @@ def _drawers(kind: str | None) -> list[tuple[str, Drawer]]:
             ("fig16_wheel_torques", figure_wheel_torques),
             ("fig21_motors", lambda trs, p: figure_motors(trs, p, "Scenario II: motor torques and envelope (Fig. 21)")),
             ("clutches", figure_clutches),
+            ("clutch_temperatures", figure_clutch_temperatures),
             ("fig07_trajectory", figure_boundary),
         ]
     return [
         ("motors", lambda trs, p: figure_motors(trs, p, "Motor torques and limits")),
         ("clutches", figure_clutches),
+        ("clutch_temperatures", figure_clutch_temperatures),
         ("fig07_trajectory", figure_boundary),
     ]
 

@@ -150,6 +150,27 @@ def _number(values: Mapping[str, Any], name: str) -> float | None:
     return float(v)
 
 
+@dataclasses.dataclass(frozen=True)
+class ThermalLimits:
+    """The supervisor's clutch temperature limit and the temperatures it leaves and resumes Mode 2A at, °C."""
+
+    limit: float
+    leave: float  # limit − thermal.leave_margin
+    resume: float  # limit − thermal.resume_margin
+
+
+def thermal_limits(parameters: Mapping[str, Mapping[str, Any]]) -> ThermalLimits | None:
+    """The supervisor's ``thermal.*`` parameters of a run, or None when the bag does not carry them."""
+    node = _node_with(parameters, "thermal")
+    if node is None:
+        return None
+    names = ("temperature_limit", "leave_margin", "resume_margin")
+    limit, leave, resume = (_number(node, f"thermal.{name}") for name in names)
+    if limit is None or leave is None or resume is None:
+        return None
+    return ThermalLimits(limit, limit - leave, limit - resume)
+
+
 def scenario_info(parameters: Mapping[str, Mapping[str, Any]], name: str | None = None) -> ScenarioInfo:
     """The scenario values of the plant's parameters (``scenario.*``), by name."""
     node = _node_with(parameters, SCENARIO_PREFIX)

@@ -154,9 +154,24 @@ class ModeSignals(TopicSignals):
     reason: Array
 
 
-SIGNALS: tuple[type[TopicSignals], ...] = (AxleSignals, VehicleSignals, TvSignals, DriverSignals, ModeSignals)
+@dataclasses.dataclass(frozen=True)
+class ClutchTemperatureSignals(TopicSignals):
+    """``/eaxle/axle_state`` (AxleState): the clutch packs' temperatures, °C. Apart from :class:`AxleSignals` because
+    bags recorded before the plant published them lack these fields and nothing else."""
+
+    TOPIC: ClassVar[str] = AXLE_STATE.name
+    clutch_temperature_c1: F
+    clutch_temperature_c2: F
+
+
+SIGNALS: tuple[type[TopicSignals], ...] = (
+    AxleSignals, ClutchTemperatureSignals, VehicleSignals, TvSignals, DriverSignals, ModeSignals,
+)  # fmt: skip
 
 
 def wanted_fields() -> dict[str, tuple[str, ...]]:
     """Topic → fields to read from a bag for every signal set."""
-    return {cls.TOPIC: cls.fields() for cls in SIGNALS}
+    out: dict[str, tuple[str, ...]] = {}
+    for cls in SIGNALS:
+        out[cls.TOPIC] = out.get(cls.TOPIC, ()) + cls.fields()
+    return out

@@ -83,12 +83,14 @@ def trajectory_node(traj: Trajectory) -> type[Any]:
 
 
 def parameters_yaml(scenario: Mapping[str, Any], axle_node: str = "sim") -> str:
-    """``eaxle.parameters`` as eaxle run writes it: the plant's scenario.* and the axle.* design values."""
+    """``eaxle.parameters`` as eaxle run writes it: the plant's scenario.* and the axle.* design values, the
+    supervisor's thermal.* limits."""
     axle = {f"axle.{k}": v for k, v in flatten(load_axle()).items()}
     sim = {f"scenario.{k}": v for k, v in scenario.items()}
+    supervisor = {"thermal.temperature_limit": 180.0, "thermal.leave_margin": 10.0, "thermal.resume_margin": 40.0}
     if axle_node == "sim":
-        return paramfile.dump({"sim": {**sim, **axle}})
-    return paramfile.dump({"/**": axle, "sim": sim})
+        return paramfile.dump({"sim": {**sim, **axle}, "supervisor": supervisor})
+    return paramfile.dump({"/**": axle, "sim": sim, "supervisor": supervisor})
 
 
 def record(
@@ -188,6 +190,11 @@ def escape_trajectory(accel: float, peak: float, t_peak: float, low: float) -> T
     return Trajectory(axle=axle, vehicle=vehicle, mode=lambda t: {"mode": 1, "reason": "independent drive"})
 
 
+def pack_temperature(t: float) -> float:
+    """C1's temperature in a synthetic 2A run: 80 °C until the slip starts at 0.3 s, then 100 K/s."""
+    return 80.0 + 100.0 * max(t - 0.3, 0.0)
+
+
 def window_trajectory(delta_tw: float, t_sum: float, error_deg: float, clutch_torque: float = 0.0) -> Trajectory:
     """After the step at 0.2 s: ΔT_w, T_Σ and the yaw-rate error hold constant; before it they are other values.
 
@@ -214,6 +221,8 @@ def window_trajectory(delta_tw: float, t_sum: float, error_deg: float, clutch_to
             "clutch_torque_c1": clutch_torque if slipping else 0.0,
             "clutch_slip_power_c1": 50.0 if slipping else 0.0,
             "clutch_energy_c1": 50.0 * max(t - 0.3, 0.0) if slipping else 0.0,
+            "clutch_temperature_c1": pack_temperature(t) if slipping else 80.0,
+            "clutch_temperature_c2": 80.0,
         }
 
     def tv(t: float) -> dict[str, Any]:

@@ -17,7 +17,7 @@ from eaxle_analysis.runinfo import ScenarioInfo
 from .conftest import S1_MODE1, S1_MODE2B, S2_MODE1, S2_MODE2A, Runs
 from .synthetic import I_W, LAMBDA, T_0
 
-#: every number of the abstract and §5, and the structural ones (issue 8 §3)
+#: every number of the abstract and §5, and the structural ones
 PAPER_TEXTS = ("241.72", "695.57", "1.004", "2.890", "0.43", "0.19", "2.93", "0.08", "6.75", "0.20", "1.41",
                "1.83", "3.86", "1.59", "2.70", "1.70", "11.46")  # fmt: skip
 
@@ -36,9 +36,10 @@ def not_blank(path: Path) -> bool:
 def test_every_figure_is_drawn_and_not_blank(analysis: Analysis) -> None:
     names = {key: sorted(p.path.name.removeprefix(key + "_") for p in plots) for key, plots in analysis.plots.items()}
     assert names == {
-        "scenario1_split_mu": ["clutches.png", "fig07_trajectory.png", "fig10_escape.png", "fig11_motors.png"],
-        "scenario2_80kmh_5deg": ["clutches.png", "fig07_trajectory.png", "fig12_inputs.png", "fig13_yaw_rate.png",
-                                 "fig16_wheel_torques.png", "fig21_motors.png"],
+        "scenario1_split_mu": ["clutch_temperatures.png", "clutches.png", "fig07_trajectory.png", "fig10_escape.png",
+                               "fig11_motors.png"],
+        "scenario2_80kmh_5deg": ["clutch_temperatures.png", "clutches.png", "fig07_trajectory.png", "fig12_inputs.png",
+                                 "fig13_yaw_rate.png", "fig16_wheel_torques.png", "fig21_motors.png"],
     }  # fmt: skip
     for plots in analysis.plots.values():
         for p in plots:
