@@ -5,7 +5,7 @@ at each rear wheel, E_slip the clutches' dissipation (eq. 48, sliding, stick eve
 the engaged coupling's damping) and E_stored the kinetic energy of the motor sides and rear wheels
 plus the elastic energy of shafts and couplings. Every term is integrated exactly over each substep
 (the driveline is linear under its held inputs), so the balance closes to round-off: the tolerance
-is 1e-12 of the motor energy plus 1 µJ (measured ≤ 1.7e-9 J on 25–56 kJ over 2000 steps).
+is 1e-12 of the motor energy plus 1 µJ (measured ≤ 2.0e-9 J on 25–56 kJ over 2000 steps).
 """
 
 from __future__ import annotations

@@ -37,7 +37,7 @@ from eaxle_supervisor.forcing import MODE_AUTO, from_request
 from eaxle_supervisor.fsm import Supervisor
 from eaxle_supervisor.params import SupervisorParams
 from eaxle_supervisor.safety import NUMBERS, PROPERTIES, Monitor, has_non_finite
-from eaxle_supervisor.signals import Forced, Inputs
+from eaxle_supervisor.signals import Forced, Inputs, Outputs
 
 T = TypeVar("T")
 #: The supervisor's parameter files: the shared axle, then its own defaults.
@@ -171,6 +171,7 @@ def run_sequence(
     state = sup.initial()
     forced: Forced | None = None
     temperature = 80.0
+    leave = sup.params.thermal.temperature_limit - sup.params.thermal.leave_margin
     found = []
     k = 0
     for seg in sequence:
@@ -198,12 +199,13 @@ def run_sequence(
             found += [(k, prop.__name__, inp) for prop in monitor.observe(inp, dt, state, out)]
             k += 1
             if tally is not None:
-                tally.update(_kinds(inp, dt, out.mode.label))
+                tally.update(_kinds(inp, dt, out, leave))
     return found
 
 
-def _kinds(inp: Inputs, dt: float, mode: str) -> list[str]:
-    """What a step counts as in the tally."""
+def _kinds(inp: Inputs, dt: float, out: Outputs, leave: float) -> list[str]:
+    """What a step counts as in the tally (``leave``: the temperature 2A is left from)."""
+    mode = out.mode.label
     kinds = [f"steps in mode {mode}"]
     if inp.v_x < 0.0:
         kinds.append(f"steps reversing in mode {mode}")
@@ -215,6 +217,10 @@ def _kinds(inp: Inputs, dt: float, mode: str) -> list[str]:
         kinds.append("steps with a NaN, negative or infinite input age")
     if inp.forced is not None:
         kinds.append("steps forced")
+    if not max(inp.temperature_c1, inp.temperature_c2) < leave:
+        kinds.append("steps with a pack at or above the leave temperature (or not a number)")
+    if out.reason == "clutch temperature limit":
+        kinds.append(f"steps in mode {mode} after 2A was left for the clutch temperature limit")
     return kinds
 
 
@@ -230,7 +236,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         prog="python -m eaxle_supervisor.soak",
         description="Step the supervisor through random input sequences (forward and reversing speeds, "
         "non-finite numbers, bad input ages and dt, timeouts, /diagnostics faults, forced modes, SetMode "
-        "requests) and check every safety property of eaxle_supervisor.safety on every step.",
+        "requests, clutch temperatures through the limit) and check every safety property of "
+        "eaxle_supervisor.safety on every step.",
     )
     parser.add_argument("--sequences", type=int, default=100_000, help="how many sequences (default 100000)")
     parser.add_argument("--seed", type=int, default=1, help="seed; sequence K uses the seed 'SEED:K' (default 1)")

@@ -1,4 +1,4 @@
-"""Fault sources: /diagnostics classification and latch, plausibility, the heat estimate, SetMode requests."""
+"""Fault sources: /diagnostics classification and latch, plausibility, clutch temperatures, SetMode requests."""
 
 from __future__ import annotations
 

@@ -77,6 +77,7 @@ def test_the_soak_checks_every_property_and_finds_no_violation(capsys: pytest.Ca
     assert all(checks > 0 and violations == 0 for checks, violations in counts.values()), counts
     assert lines[-1] == "violations 0"
     assert any("reversing in mode 2B" in line for line in lines)
+    assert any("after 2A was left for the clutch temperature limit" in line for line in lines)
 
 
 def test_the_monitor_catches_a_lock_reversing_beyond_the_limit() -> None:
