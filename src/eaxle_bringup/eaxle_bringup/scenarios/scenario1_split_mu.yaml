@@ -10,7 +10,7 @@
 #   μ = 3.0 lets the locked pair spin up (open-loop peak 2.8-3.0·T_0, te ratio 1.8-2.1), μ = 3.2 holds it
 #   (open loop: peak 2.9-3.1·T_0, te ratio 2.15-2.34 over four launch variants: clutch engaging at t = 0 or
 #   pre-engaged, torque step or 50 ms ramp; closed loop with the workspace's supervisor and allocator:
-#   peak 3.09·T_0, te 0.176 vs 0.413 s), μ = 3.5 pushes the peak to 3.1-3.3·T_0. Read it as a prepared
+#   peak 3.09·T_0, te 0.175 vs 0.413 s), μ = 3.5 pushes the peak to 3.1-3.3·T_0. Read it as a prepared
 #   launch surface with a sticky compound at light load (FSAE slicks reach μ_x ≈ 2.5-3 at light load on
 #   the TTC belt). With μ_high = 1.6 the tire saturates: 2B peaks at 1.8-2.0·T_0 and, its locked pair
 #   spinning on the falling Magic Formula, escapes *slower* than Mode 1 (te 0.60-0.61 s against 0.41-0.44 s).
