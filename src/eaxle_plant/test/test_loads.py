@@ -56,7 +56,7 @@ def roll_capacity(p: NDArray[np.float64], vx: float, fx_sum: float) -> float:
     return (fz[0] + fz[1]) * V.track_front / 2.0 + (fz[2] + fz[3]) * V.track_rear / 2.0
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=400)
 @given(
     a_y=st.floats(-2.5, 2.5),
     a_x=st.floats(-1.5, 1.5),

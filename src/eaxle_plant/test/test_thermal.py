@@ -8,10 +8,11 @@ T_oil + P/hA; the kernel's temperatures are the exact step of the slip power it 
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from eaxle_plant import thermal
@@ -58,7 +59,8 @@ def test_the_temperature_is_the_exact_step_of_the_reported_slip_power() -> None:
     assert np.all(np.diff(rec["clutch_temperature_c1"])[slipping] > 0.0)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200)
+@example(power=14656.0, capacity=1817.5, conductance=1.0, start=0.0, steps=1224)  # round-off at a hot T_∞
 @given(
     power=st.floats(0.0, 2e4),
     capacity=st.floats(10.0, 2000.0),
@@ -69,7 +71,11 @@ def test_the_temperature_is_the_exact_step_of_the_reported_slip_power() -> None:
 def test_constant_power_approaches_the_steady_temperature(
     power: float, capacity: float, conductance: float, start: float, steps: int
 ) -> None:
-    """T(t) = T_∞ + (T_0 − T_∞) e^{−t/τ}, T_∞ = T_oil + P/hA; C ΔT + rejected = P t at every step."""
+    """T(t) = T_∞ + (T_0 − T_∞) e^{−t/τ}, T_∞ = T_oil + P/hA; C ΔT + rejected = P t at every step.
+
+    Each exact step rounds at the scale of |T_∞| (its result is T_∞ plus a contracted offset), so the
+    round-off over n steps is bounded by ≈ 2 n ε (|T_∞| + |T_0|): a hot T_∞ of 1.5e4 °C (hA = 1 W/K)
+    after 1224 steps is off by 1e-9 K."""
     p = ClutchThermalParams(heat_capacity=capacity, heat_transfer=conductance, oil_temperature=80.0,
                             initial_temperature=start)  # fmt: skip
     h = 1e-3
@@ -79,8 +85,10 @@ def test_constant_power_approaches_the_steady_temperature(
         rejected += q
     steady = thermal.steady_temperature(p, power)
     expected = steady + (start - steady) * math.exp(-steps * h / p.time_constant)
-    assert temperature == pytest.approx(expected, rel=1e-11, abs=1e-9)
-    assert capacity * (temperature - start) + rejected == pytest.approx(power * steps * h, rel=1e-9, abs=1e-6)
+    round_off = 2.0 * steps * sys.float_info.epsilon * (abs(steady) + abs(start))
+    assert temperature == pytest.approx(expected, rel=1e-11, abs=1e-9 + round_off)
+    heat = capacity * (temperature - start) + rejected
+    assert heat == pytest.approx(power * steps * h, rel=1e-9, abs=1e-6 + capacity * round_off)
 
 
 def test_time_to_a_temperature() -> None:
