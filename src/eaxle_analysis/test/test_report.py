@@ -109,7 +109,7 @@ def test_summary_table(analysis: Analysis) -> None:
 @pytest.mark.parametrize(
     ("speed_kmh", "steer_deg", "ratio", "case"),
     [(80.0, 5.0, 1.0, "II-80"), (70.0, 7.5, 1.0, "II-70"), (60.0, 10.0, 1.0, "II-60"),
-     (80.0, 5.0, 15.0, "II-80"),  # the amplitude read as a steering-wheel angle (DESIGN §6)
+     (80.0, 5.0, 15.0, "II-80"),  # the amplitude read as a steering-wheel angle
      (80.0, 5.0 * 15.0, 15.0, "II-80"),  # or the road-wheel angle after the ratio
      (100.0, 5.0, 1.0, None), (80.0, 3.0, 1.0, None)],
 )  # fmt: skip
