@@ -36,9 +36,10 @@ def not_blank(path: Path) -> bool:
 def test_every_figure_is_drawn_and_not_blank(analysis: Analysis) -> None:
     names = {key: sorted(p.path.name.removeprefix(key + "_") for p in plots) for key, plots in analysis.plots.items()}
     assert names == {
-        "scenario1_split_mu": ["clutches.png", "fig07_trajectory.png", "fig10_escape.png", "fig11_motors.png"],
-        "scenario2_80kmh_5deg": ["clutches.png", "fig07_trajectory.png", "fig12_inputs.png", "fig13_yaw_rate.png",
-                                 "fig16_wheel_torques.png", "fig21_motors.png"],
+        "scenario1_split_mu": ["clutch_temperatures.png", "clutches.png", "fig07_trajectory.png", "fig10_escape.png",
+                               "fig11_motors.png"],
+        "scenario2_80kmh_5deg": ["clutch_temperatures.png", "clutches.png", "fig07_trajectory.png", "fig12_inputs.png",
+                                 "fig13_yaw_rate.png", "fig16_wheel_torques.png", "fig21_motors.png"],
     }  # fmt: skip
     for plots in analysis.plots.values():
         for p in plots:
@@ -108,7 +109,7 @@ def test_summary_table(analysis: Analysis) -> None:
 @pytest.mark.parametrize(
     ("speed_kmh", "steer_deg", "ratio", "case"),
     [(80.0, 5.0, 1.0, "II-80"), (70.0, 7.5, 1.0, "II-70"), (60.0, 10.0, 1.0, "II-60"),
-     (80.0, 5.0, 15.0, "II-80"),  # the amplitude read as a steering-wheel angle (steer_ratio > 1)
+     (80.0, 5.0, 15.0, "II-80"),  # the amplitude read as a steering-wheel angle
      (80.0, 5.0 * 15.0, 15.0, "II-80"),  # or the road-wheel angle after the ratio
      (100.0, 5.0, 1.0, None), (80.0, 3.0, 1.0, None)],
 )  # fmt: skip

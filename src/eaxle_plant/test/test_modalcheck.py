@@ -5,12 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from eaxle_plant.modalcheck import dominant_oscillation, launch_2b, matrix_pencil, mode1_step
+from eaxle_plant.modalcheck import Agreement, dominant_oscillation, launch_2b, matrix_pencil, mode1_step
 
 from .helpers import params
 
-# the plant's 1 ms step couples tires and wheels explicitly; its own error in the decay of the
-# 25 Hz wheel mode is ≈ 3 % (it halves with the step), so the linearization is checked at 4 substeps
+# the plant's 1 ms step is second order in the tires (Heun): its own share of the 25 Hz wheel mode's
+# decay error is ≈ 0.5 % at 1 substep and ≈ 0.04 % at 4. What remains at any step (≈ 1.4 % in the decay,
+# 0.2 % in the frequency after the 2 N·m step; 0.4 % and 0.1 % after 0.5 N·m) is the plant's nonlinearity
+# over the step's amplitude, which the linear model leaves out. The checks run at 4 substeps.
 FINE = {"substeps": 4}
 
 
@@ -37,12 +39,24 @@ def test_mode1_step() -> None:
     assert np.max(np.abs(a.signal - a.linear_signal)) < 0.05 * 2.0 * 11.458
 
 
-def test_mode1_step_discrepancy_is_the_plants_step() -> None:
-    """The remaining difference shrinks with the plant's substep: the linear model is its continuous limit."""
-    coarse = mode1_step(*params("straight_gentle", {"scenario.initial_speed": 10.0}))
-    fine = mode1_step(*params("straight_gentle", {"scenario.initial_speed": 10.0, **FINE}))
-    assert abs(fine.decay_error) < 0.7 * abs(coarse.decay_error)
-    assert abs(fine.frequency_error) < 0.7 * abs(coarse.frequency_error)
+def _mode1_step(substeps: int, step: tuple[float, float] = (2.0, 2.0)) -> Agreement:
+    return mode1_step(*params("straight_gentle", {"scenario.initial_speed": 10.0, "substeps": substeps}), step=step)
+
+
+def test_mode1_step_discrepancy_the_plants_step_adds_is_second_order() -> None:
+    """Against the plant at 16 substeps, what the plant's step adds to the discrepancy falls ≥ 8× from 1 to 4
+    substeps (second order: 16×; a first-order tire step gives 4×)."""
+    coarse, fine, reference = _mode1_step(1), _mode1_step(4), _mode1_step(16)
+    for error in ("decay_error", "frequency_error"):
+        c, f, r = (getattr(a, error) for a in (coarse, fine, reference))
+        assert abs(f - r) < abs(c - r) / 8.0, (error, c, f, r)
+
+
+def test_mode1_step_remaining_discrepancy_is_the_amplitude() -> None:
+    """At a fine step the discrepancy left is the plant's nonlinearity: a 4× smaller step, a ≥ 2× smaller error."""
+    large, small = _mode1_step(16), _mode1_step(16, (0.5, 0.5))
+    assert abs(small.decay_error) < 0.5 * abs(large.decay_error)
+    assert abs(small.frequency_error) < 0.7 * abs(large.frequency_error)
 
 
 def test_scenario1_2b_launch_small_signal() -> None:

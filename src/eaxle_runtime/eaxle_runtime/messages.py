@@ -133,8 +133,8 @@ class AxleState:
     mode: int = 0  # realized mode, a ModeState MODE_* code
     motor_speed_left: float = 0.0  # omega_mL, rad/s
     motor_speed_right: float = 0.0  # omega_mR, rad/s
-    motor_torque_left: float = 0.0  # realized electromagnetic torque T_mL, N·m
-    motor_torque_right: float = 0.0  # realized electromagnetic torque T_mR, N·m
+    motor_torque_left: float = 0.0  # realized electromagnetic torque T_mL, mean over the last step, N·m
+    motor_torque_right: float = 0.0  # realized electromagnetic torque T_mR, mean over the last step, N·m
     motor_torque_limit_left: float = 0.0  # envelope T_lim(omega_mL) the realized torque obeyed over the last step, N·m
     motor_torque_limit_right: float = 0.0  # envelope T_lim(omega_mR) the realized torque obeyed over the last step, N·m
     split_ring_speed_left: float = 0.0  # omega_dL, rad/s
@@ -147,7 +147,7 @@ class AxleState:
     wheel_torque_right: float = 0.0  # T_wR from the static mapping of the realized T_m and T_c (eqs. 15, 20), N·m
     shaft_torque_left: float = 0.0  # half-shaft torque on the rear-left wheel T_sL = k_s phi + c_s dphi (eq. 43), N·m
     shaft_torque_right: float = 0.0  # half-shaft torque on the rear-right wheel T_sR (eq. 43), N·m
-    clutch_torque_c1: float = 0.0  # T_c of C1 (d_L <-> o_R), positive from o_R toward d_L (paper §3.2), N·m
+    clutch_torque_c1: float = 0.0  # T_c of C1 (d_L <-> o_R), positive from o_R toward d_L (paper §3.2), mean over the last step, N·m
     clutch_torque_c2: float = 0.0  # T_c of C2 (d_R <-> o_L), positive from o_L toward d_R (mirror), N·m
     clutch_slip_speed_c1: float = 0.0  # Delta omega_c1 = omega_dL - omega_oR (eq. 47), rad/s
     clutch_slip_speed_c2: float = 0.0  # Delta omega_c2 = omega_dR - omega_oL, rad/s
@@ -155,12 +155,14 @@ class AxleState:
     clutch_normal_force_c2: float = 0.0  # realized ball-ramp normal force F_N of C2 (eq. 44), N
     clutch_locked_c1: bool = False  # C1 transmits through its lock coupling (eq. 49) and sticks
     clutch_locked_c2: bool = False  # C2 transmits through its lock coupling (eq. 49) and sticks
-    clutch_slip_power: float = 0.0  # P_slip of both clutches (eq. 48), W
+    clutch_slip_power: float = 0.0  # P_slip of both clutches (eq. 48), mean over the last step, W
     clutch_slip_power_c1: float = 0.0  # P_slip of C1, W
     clutch_slip_power_c2: float = 0.0  # P_slip of C2, W
     clutch_energy: float = 0.0  # slip energy of both clutches since the start, J
     clutch_energy_c1: float = 0.0  # slip energy of C1 since the start, J
     clutch_energy_c2: float = 0.0  # slip energy of C2 since the start, J
+    clutch_temperature_c1: float = 0.0  # lumped temperature of C1's wet plate pack (heated by its slip power, cooled to the oil), °C
+    clutch_temperature_c2: float = 0.0  # lumped temperature of C2's wet plate pack, °C
     __msgtype__: ClassVar[str] = "eaxle_msgs/msg/AxleState"
 
 

@@ -46,6 +46,7 @@ class Step(NamedTuple):
     timed_out: bool  # the input age says an input is missing (NaN, negative, old, or never arrived)
     since_fault: float  # s since the last step with a fault, after this one (0 on a faulty step)
     open_for: float  # s both clutches had been commanded open before this step (inf: never engaged)
+    hot: tuple[bool, bool]  # C1, C2 have reached the leave temperature (or read a non-number) and not cooled since
 
 
 Property = Callable[[Step], bool | None]
@@ -114,6 +115,15 @@ def coupled_modes_end_in_1_or_safe(s: Step) -> bool | None:
     return s.out.mode in (Mode.MODE_1, Mode.SAFE)
 
 
+def no_slip_on_a_hot_clutch(s: Step) -> bool | None:
+    """2A slips a clutch only below `thermal.temperature_limit` − `thermal.leave_margin`, and a clutch that has
+    reached that (or whose temperature was not a number) only once it has cooled to the limit −
+    `thermal.resume_margin`; forced or not."""
+    if s.out.mode != Mode.MODE_2A or s.out.active_clutch not in (Clutch.C1, Clutch.C2):
+        return None
+    return not s.hot[0 if s.out.active_clutch == Clutch.C1 else 1]
+
+
 def non_finite_is_safe(s: Step) -> bool | None:
     """A non-finite input (NaN or ±inf in any number the mode logic reads, or in dt) leads to SAFE on the step
     that sees it, with FAULT_IMPLAUSIBLE_INPUT unless a /diagnostics fault or a timeout is reported first."""
@@ -161,12 +171,13 @@ def forced_safe_is_safe(s: Step) -> bool | None:
 
 
 def state_stays_finite(s: Step) -> bool | None:
-    """Whatever the inputs and dt, every timer and heat estimate stays a finite number ≥ 0 (the time since the
-    last release may be +inf before any engagement), and so does the output's time in mode."""
+    """Whatever the inputs and dt, every timer stays a finite number ≥ 0 (the time since the last release may be
+    +inf before any engagement), and so does the output's time in mode; the clutch temperatures kept are finite."""
     st = s.state
     timers = (st.time, st.time_in_mode, st.split_time, st.split_end_time, st.tv_time, st.clear_time, s.out.time_in_mode)
-    heats = (st.heat_c1.stored, st.heat_c2.stored)
-    return all(0.0 <= x < math.inf for x in (*timers, *heats)) and st.since_release >= 0.0
+    temperatures = (st.heat_c1.temperature, st.heat_c2.temperature)
+    finite = all(map(math.isfinite, temperatures))
+    return all(0.0 <= x < math.inf for x in timers) and finite and st.since_release >= 0.0
 
 
 #: Every property, in the order they are reported.
@@ -178,6 +189,7 @@ PROPERTIES: tuple[Property, ...] = (
     lock_engages_slow_or_synchronous,
     engages_only_after_release,
     coupled_modes_end_in_1_or_safe,
+    no_slip_on_a_hot_clutch,
     non_finite_is_safe,
     timeout_is_safe,
     diagnostic_fault_is_safe,
@@ -190,6 +202,15 @@ PROPERTIES: tuple[Property, ...] = (
 def has_non_finite(inp: Inputs, dt: float) -> bool:
     """NaN or ±inf in ``dt`` or in a number of ``inp`` other than the input age (which is a timeout)."""
     return not (math.isfinite(dt) and all(map(math.isfinite, _numbers(inp))))
+
+
+def is_hot(was_hot: bool, temperature: float, p: SupervisorParams) -> bool:
+    """The definition of a hot clutch: its temperature is not a number or has reached the limit − leave margin,
+    or it was hot and has not yet cooled to the limit − resume margin."""
+    t = p.thermal
+    if not math.isfinite(temperature) or temperature >= t.temperature_limit - t.leave_margin:
+        return True
+    return was_hot and temperature > t.temperature_limit - t.resume_margin
 
 
 def is_timed_out(input_age: float, time: float, p: SupervisorParams) -> bool:
@@ -216,6 +237,7 @@ class Monitor:
         self._time = 0.0
         self._last_fault = -math.inf
         self._open_for = math.inf
+        self._hot = (False, False)
 
     def observe(self, inp: Inputs, dt: float, state: State, out: Outputs) -> list[Property]:
         """Check one step (the supervisor's ``step(·, inp, dt) → (state, out)``); the properties it violates."""
@@ -226,9 +248,10 @@ class Monitor:
         timed_out = is_timed_out(inp.input_age, self._time, self.p)
         if non_finite or timed_out or inp.diagnostic_fault != Fault.NONE:
             self._last_fault = self._time
+        self._hot = (is_hot(self._hot[0], inp.temperature_c1, self.p), is_hot(self._hot[1], inp.temperature_c2, self.p))
         step = Step(
             self.p, inp, dt, state, out, self._previous, self._time, non_finite, timed_out,
-            self._time - self._last_fault, self._open_for,
+            self._time - self._last_fault, self._open_for, self._hot,
         )  # fmt: skip
         violated = []
         for prop in PROPERTIES:

@@ -29,8 +29,8 @@ class Inputs(NamedTuple):
     omega_m_right: float
     slip_c1: float  # Δω_c1 = ω_dL − ω_oR (eq. 47), rad/s
     slip_c2: float  # Δω_c2 = ω_dR − ω_oL, rad/s
-    energy_c1: float  # slip energy of C1 since the start, J
-    energy_c2: float  # slip energy of C2 since the start, J
+    temperature_c1: float  # AxleState.clutch_temperature_c1, pack temperature of C1, °C
+    temperature_c2: float  # AxleState.clutch_temperature_c2, °C
     torque_request: float  # DriverInput.torque_request, T_Σ*, N·m
     park_request: bool  # DriverInput.park_request
     delta_tw_request: float  # TvStatus.delta_tw_request, ΔT_w*, N·m
@@ -76,8 +76,8 @@ def sample(
         omega_m_right=a.motor_speed_right if a else 0.0,
         slip_c1=a.clutch_slip_speed_c1 if a else 0.0,
         slip_c2=a.clutch_slip_speed_c2 if a else 0.0,
-        energy_c1=a.clutch_energy_c1 if a else 0.0,
-        energy_c2=a.clutch_energy_c2 if a else 0.0,
+        temperature_c1=a.clutch_temperature_c1 if a else 0.0,
+        temperature_c2=a.clutch_temperature_c2 if a else 0.0,
         torque_request=d.torque_request if d else 0.0,
         park_request=bool(d.park_request) if d else False,
         delta_tw_request=t.delta_tw_request if t else 0.0,

@@ -5,9 +5,10 @@ is consistent by the kinematics (motor and clutch speeds from v_x, the wheel sli
 eq. 47): forward or reversing speeds up to 35 m/s, split-μ slips, turns that reverse a clutch's
 slip, TV requests beyond the Mode 1 boundary, park requests, /diagnostics faults, SetMode requests
 (valid and refused codes, kept as the node keeps them), inputs that stop arriving, input ages that
-are NaN, negative or infinite, a NaN, ±inf or ±10⁹ in any number, and steps whose dt is NaN, infinite or
-negative. The same space is drawn by hypothesis in ``test/test_safety.py`` (with shrinking) and
-here by :class:`random.Random` (for volume); :class:`~eaxle_supervisor.safety.Monitor` checks it.
+are NaN, negative or infinite, clutch temperatures that rise through the limit and cool again, a NaN,
+±inf or ±10⁹ in any number, and steps whose dt is NaN, infinite or negative. The same space is
+drawn by hypothesis in ``test/test_safety.py`` (with shrinking) and here by :class:`random.Random`
+(for volume); :class:`~eaxle_supervisor.safety.Monitor` checks it.
 
 ``python -m eaxle_supervisor.soak [--sequences 100000] [--seed 1] [--params FILE …]`` prints, per
 property, how many steps it was checked on and how many violated it, and exits 1 on any violation
@@ -36,7 +37,7 @@ from eaxle_supervisor.forcing import MODE_AUTO, from_request
 from eaxle_supervisor.fsm import Supervisor
 from eaxle_supervisor.params import SupervisorParams
 from eaxle_supervisor.safety import NUMBERS, PROPERTIES, Monitor, has_non_finite
-from eaxle_supervisor.signals import Forced, Inputs
+from eaxle_supervisor.signals import Forced, Inputs, Outputs
 
 T = TypeVar("T")
 #: The supervisor's parameter files: the shared axle, then its own defaults.
@@ -66,7 +67,7 @@ def car_inputs(
     mode1: float = 100.0,
     mode2a: float = 300.0,
     fx_rr: float = 0.0,
-    energy: float = 0.0,
+    temperature: float = 80.0,
     age: float = 0.001,
     diagnostic: Fault = Fault.NONE,
     forced: Forced | None = None,
@@ -88,8 +89,8 @@ def car_inputs(
         omega_m_right=w_right,
         slip_c1=d_left - o_right,
         slip_c2=d_right - o_left,
-        energy_c1=energy,
-        energy_c2=energy,
+        temperature_c1=temperature,
+        temperature_c2=temperature,
         torque_request=torque_request,
         park_request=park_request,
         delta_tw_request=delta_tw_request,
@@ -104,11 +105,13 @@ def car_inputs(
 class Segment(NamedTuple):
     """One input regime held for ``steps`` steps."""
 
-    inp: Inputs  # the cumulative slip energy is added to energy_c1/c2, input_age replaced, step by step
+    inp: Inputs  # the clutch temperatures and the input age are replaced step by step
     steps: int
     silent: bool  # no message arrives: the input age grows by dt each step
     age: float | None  # an input age anomaly held for the segment (NaN, negative, inf), None for none
-    energy_rate: float  # W of slip power on both clutches
+    temperature: float | None  # °C of both packs at the segment's start, None to go on from the last step
+    heating: float  # K/s the packs' temperature changes by over the segment
+    bad: tuple[str, float] | None  # a number of the inputs replaced by a NaN, ±inf or ±10⁹ for the segment
     request: tuple[int, int] | None  # a SetMode request (mode, clutch code) at the segment's start
     first_dt: float  # dt of the segment's first step (DT, or NaN, ±inf, negative)
 
@@ -133,9 +136,9 @@ def draw_segment(c: Chooser, ratios: Ratios) -> Segment:
         fx_rr=c.choice([0.0, 600.0]),
         diagnostic=c.choice([Fault.NONE] * 27 + [Fault.MOTOR, Fault.CAN_TIMEOUT, Fault.ACTUATOR]),
     )
+    bad = None
     if c.randint(0, 19) == 0:
-        bad: dict[str, Any] = {c.choice(NUMBERS): c.choice([math.nan, math.inf, -math.inf, 1e9, -1e9])}
-        inp = inp._replace(**bad)
+        bad = (c.choice(NUMBERS), c.choice([math.nan, math.inf, -math.inf, 1e9, -1e9]))
     request = None
     if c.randint(0, 2) == 0:
         request = (c.choice([0, 1, 2, 3, 4, MODE_AUTO, MODE_AUTO, 7]), c.choice([0, 1, 2, 3, 9]))
@@ -144,7 +147,9 @@ def draw_segment(c: Chooser, ratios: Ratios) -> Segment:
         c.choice([1, 2, 5, 10, 30, 60, 120]),
         silent=c.randint(0, 24) == 0,
         age=c.choice([None] * 46 + [math.nan, -0.001, -math.inf, math.inf]),
-        energy_rate=c.choice([0.0, 1e4, 1e6]),
+        temperature=c.choice([None, None, None, 80.0, 140.0, 165.0, 175.0, 250.0]),
+        heating=c.choice([-400.0, -40.0, 0.0, 0.0, 40.0, 400.0]),
+        bad=bad,
         request=request,
         first_dt=c.choice([DT] * 36 + [math.nan, math.inf, -math.inf, -DT]),
     )
@@ -165,7 +170,8 @@ def run_sequence(
     monitor.restart()
     state = sup.initial()
     forced: Forced | None = None
-    energy = 0.0
+    temperature = 80.0
+    leave = sup.params.thermal.temperature_limit - sup.params.thermal.leave_margin
     found = []
     k = 0
     for seg in sequence:
@@ -175,26 +181,31 @@ def run_sequence(
             if tally is not None:
                 tally["SetMode requests accepted" if accepted else "SetMode requests refused"] += 1
         age = 0.001
+        temperature = temperature if seg.temperature is None else seg.temperature
         for i in range(seg.steps):
             dt = seg.first_dt if i == 0 else DT
-            energy += seg.energy_rate * DT
+            temperature += seg.heating * DT
             age = age + DT if seg.silent else 0.001
             inp = seg.inp._replace(
                 input_age=age if seg.age is None else seg.age,
-                energy_c1=seg.inp.energy_c1 + energy,  # an injected value stays what it was (NaN, inf) or shifts
-                energy_c2=seg.inp.energy_c2 + energy,
+                temperature_c1=temperature,
+                temperature_c2=temperature,
                 forced=forced,
             )
+            if seg.bad is not None:
+                bad: dict[str, Any] = {seg.bad[0]: seg.bad[1]}
+                inp = inp._replace(**bad)
             state, out = sup.step(state, inp, dt)
             found += [(k, prop.__name__, inp) for prop in monitor.observe(inp, dt, state, out)]
             k += 1
             if tally is not None:
-                tally.update(_kinds(inp, dt, out.mode.label))
+                tally.update(_kinds(inp, dt, out, leave))
     return found
 
 
-def _kinds(inp: Inputs, dt: float, mode: str) -> list[str]:
-    """What a step counts as in the tally."""
+def _kinds(inp: Inputs, dt: float, out: Outputs, leave: float) -> list[str]:
+    """What a step counts as in the tally (``leave``: the temperature 2A is left from)."""
+    mode = out.mode.label
     kinds = [f"steps in mode {mode}"]
     if inp.v_x < 0.0:
         kinds.append(f"steps reversing in mode {mode}")
@@ -206,6 +217,10 @@ def _kinds(inp: Inputs, dt: float, mode: str) -> list[str]:
         kinds.append("steps with a NaN, negative or infinite input age")
     if inp.forced is not None:
         kinds.append("steps forced")
+    if not max(inp.temperature_c1, inp.temperature_c2) < leave:
+        kinds.append("steps with a pack at or above the leave temperature (or not a number)")
+    if out.reason == "clutch temperature limit":
+        kinds.append(f"steps in mode {mode} after 2A was left for the clutch temperature limit")
     return kinds
 
 
@@ -221,7 +236,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         prog="python -m eaxle_supervisor.soak",
         description="Step the supervisor through random input sequences (forward and reversing speeds, "
         "non-finite numbers, bad input ages and dt, timeouts, /diagnostics faults, forced modes, SetMode "
-        "requests) and check every safety property of eaxle_supervisor.safety on every step.",
+        "requests, clutch temperatures through the limit) and check every safety property of "
+        "eaxle_supervisor.safety on every step.",
     )
     parser.add_argument("--sequences", type=int, default=100_000, help="how many sequences (default 100000)")
     parser.add_argument("--seed", type=int, default=1, help="seed; sequence K uses the seed 'SEED:K' (default 1)")
