@@ -9,6 +9,7 @@
 
   <depend>eaxle_params</depend>
   <depend>eaxle_model</depend>
+  <depend>eaxle_plant</depend>
   <depend>eaxle_runtime</depend>
   <depend>eaxle_msgs</depend>
   <exec_depend>rclpy</exec_depend>

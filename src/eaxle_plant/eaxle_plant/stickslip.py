@@ -35,7 +35,8 @@ only drag resists) drifts as a real root at ≈ c_f·(k_1 − k_2)²/J_vehicle, 
 handles; it is not a torsional oscillation.
 
 :class:`StickSlipBoundary` tabulates c_crit over vehicle speed once; its methods are pure
-arithmetic for a run-time guard.
+arithmetic for a run-time guard (:func:`guard_calibration` the table such a guard ships, made
+conservative for interpolation).
 """
 
 from __future__ import annotations
@@ -271,6 +272,26 @@ def boundary_table(
         critical=np.array([c.slope for c in crits]),
         frequency=np.array([c.frequency for c in crits]),
     )
+
+
+def guard_calibration(
+    axle: AxleParams, sim: SimParams, speeds: ArrayLike, clutch: int = 1, resolution: float = 0.1
+) -> Array:
+    """c_crit at ``speeds`` (m/s, increasing) made safe to interpolate linearly, for a run-time guard.
+
+    Node i holds the least negative c_crit over [v_(i−1), v_(i+1)] (sampled every ``resolution``
+    m/s), so on every interval [v_i, v_(i+1)] the interpolant lies at or above the largest c_crit
+    there: a guard that keeps c_f above it keeps every speed of the interval stable.
+    """
+    nodes = np.asarray(speeds, dtype=np.float64)
+    fine = np.arange(nodes[0], nodes[-1] + 0.5 * resolution, resolution)
+    crit = boundary_table(axle, sim, clutch, np.union1d(fine, nodes))
+    out = np.empty(nodes.size)
+    for i in range(nodes.size):
+        lo, hi = nodes[max(i - 1, 0)], nodes[min(i + 1, nodes.size - 1)]
+        inside = (crit.speeds >= lo) & (crit.speeds <= hi)
+        out[i] = crit.critical[inside].max()
+    return out
 
 
 @dataclasses.dataclass(frozen=True)

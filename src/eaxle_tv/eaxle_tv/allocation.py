@@ -190,10 +190,12 @@ class Allocator:
         omega_m_right: float,
         slip_speed: float = 0.0,
         limits: tuple[float, float] | None = None,
+        clutch_limit: float = math.inf,
     ) -> Allocation:
         """Allocate (T_Σ*, ΔT_w*) in ``mode`` with ``clutch`` active; ``slip_speed`` is that clutch's Δω_c (eq. 47).
 
         ``limits``: :meth:`motor_limits` at these speeds, when the caller already has them.
+        ``clutch_limit``: a further bound on a slipping clutch's |T_c|, N·m (the stick-slip guard's).
         A non-finite request counts as zero (the supervisor reports it as implausible).
         """
         s_req = t_sum if math.isfinite(t_sum) else 0.0
@@ -213,9 +215,9 @@ class Allocator:
             if coupled and abs(slip_speed) >= self._slip_min:
                 sign = transfer_sign(self._r, slip_speed)
                 if sign > 0.0:
-                    c_hi = self.slip_capacity(slip_speed)
+                    c_hi = min(self.slip_capacity(slip_speed), clutch_limit)
                 elif sign < 0.0:
-                    c_lo = -self.slip_capacity(slip_speed)
+                    c_lo = -min(self.slip_capacity(slip_speed), clutch_limit)
             u, v, c, _, _ = solve_frame(a, b, self._k1, self._k2, c_lo, c_hi, s_req, d_frame)
         return self._finish(u, v, c, mirrored, s_req, d_req)
 

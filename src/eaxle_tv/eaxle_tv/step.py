@@ -12,7 +12,8 @@
   nothing of its request was realized.
 * Otherwise one yaw-controller step (paper §5.2, eq. 55), one allocation in the mode in force (§3.2–3.4)
   and one clutch-command step (eqs. 44–46), as :mod:`eaxle_tv.yawcontrol`,
-  :mod:`eaxle_tv.allocation` and :mod:`eaxle_tv.clutchcmd` define them.
+  :mod:`eaxle_tv.allocation` and :mod:`eaxle_tv.clutchcmd` define them; in Mode 2A the
+  allocation's clutch torque is bounded by the stick-slip guard (:mod:`eaxle_tv.stickguard`).
 
 Only ``solve_time`` reads a clock, and only when given one (``clock``): without it the result of
 a step depends on its inputs alone.
@@ -30,12 +31,13 @@ from eaxle_model.modes import Clutch, Mode
 from eaxle_params.schema import schema, spec
 from eaxle_tv.allocation import Allocation, Allocator, AllocatorParams
 from eaxle_tv.clutchcmd import ClutchCommand, ClutchCommander, ClutchCommandParams, LeadState
+from eaxle_tv.stickguard import StickGuard, StickGuardParams
 from eaxle_tv.vehicle import VehicleModel
 from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, TvState, YawController, YawControlParams
 
 NS = 1e-9
 #: Enum members of the per-step path (a member lookup costs more than the comparison).
-_SAFE, _C1 = Mode.SAFE, Clutch.C1
+_SAFE, _SLIP, _C1 = Mode.SAFE, Mode.MODE_2A, Clutch.C1
 
 
 @schema
@@ -48,6 +50,7 @@ class AllocatorConfig:
     yaw_control: YawControlParams
     allocation: AllocatorParams
     clutch_command: ClutchCommandParams
+    stick_guard: StickGuardParams
     safe_torque_ramp: float = spec("N·m/s", "motor torque ramp to zero in MODE_SAFE, per motor", 1.0, 1.0e5)
     mode_timeout: float = spec("s", "no ModeState for this long counts as MODE_SAFE", 1.0e-3, 10.0)
     report_solve_time: bool = spec("1", "publish the allocation's wall-clock time (false: 0, for bit-identical bags)")
@@ -72,6 +75,7 @@ class ControlStep:
         self.allocator = Allocator(p.axle, p.allocation)
         self.controller = YawController(p.vehicle, p.reference, p.yaw_control)
         self.commander = ClutchCommander(p.axle.clutch, p.clutch_command)
+        self.stick_guard = StickGuard(p.axle, p.stick_guard)
         self.tv_state = TvState()
         self.lead_state = LeadState()
         self.mode = Mode.MODE_1
@@ -124,7 +128,8 @@ class ControlStep:
             a = self.allocator.ramp_to_zero(self.allocation, self._ramp * dt, t_sum, 0.0)
         else:
             slip = slip_c1 if clutch == _C1 else slip_c2
-            a = self.allocator.allocate(t_sum, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, limits)
+            cap = self.stick_guard.torque_limit(slip, v_x) if mode == _SLIP else math.inf
+            a = self.allocator.allocate(t_sum, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, limits, cap)
         solve = clock() - start if clock is not None else 0.0
         self.allocation = a
         self.lead_state, cc = self.commander.step(

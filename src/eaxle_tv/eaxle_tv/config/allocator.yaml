@@ -38,6 +38,14 @@ allocator:
       lock_engagement_torque: 150.0  # N·m while a clutch to lock still slips: above the 2B lock's own
                                   #   T_mR/κ_o = 132 N·m, half the 300 N·m capacity (eq. 41)
       lock_sync_slip: 15.0        # rad/s |Δω_c| synchronous enough to lock at F_N,max: the supervisor's lock_slip_max
+    stick_guard:
+      enabled: true               # keep Mode 2A's (F_N, Δω_c) outside the predicted stick-slip region (README)
+      margin: 0.3                 # 1, the clutch's Stribeck slope stays above 0.7·c_crit: 30 % of the damping in reserve
+      # c_crit over vehicle speed, N·m·s/rad: eaxle_plant.stickslip.guard_calibration of the shipped plant
+      # (sim.yaml, axle.yaml), conservative for linear interpolation; a test holds it to the plant
+      speeds: [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.5, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0]
+      critical_slope: [-1.3241, -1.3241, -1.35, -1.2519, -0.699, -0.4977, -0.4977, -0.4987, -0.6163, -0.727,
+                       -0.8315, -1.0229, -1.1922, -1.3745, -1.5264, -1.7461, -1.8368, -1.7979, -1.7459, -1.7459]
     safe_torque_ramp: 210.0       # N·m/s per motor in MODE_SAFE: 21 N·m to zero in 0.1 s
     mode_timeout: 0.1             # s, 10 missed ModeStates (100 Hz) count as MODE_SAFE
     report_solve_time: true       # false publishes solve_time = 0 so that two runs give identical bags
