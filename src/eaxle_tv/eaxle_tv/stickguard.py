@@ -42,7 +42,9 @@ class StickGuardParams:
     """The allocator's stick-slip guard and its calibration."""
 
     enabled: bool = spec("1", "cap the Mode 2A clutch torque so that (F_N, Δω_c) stays outside the stick-slip region")
-    margin: float = spec("1", "share of c_crit kept in reserve: the Stribeck slope stays above (1 − margin)·c_crit", 0.0, 0.95)
+    margin: float = spec(
+        "1", "share of c_crit kept in reserve: the Stribeck slope stays above (1 − margin)·c_crit", 0.0, 0.95
+    )
     speeds: tuple[float, ...] = spec("m/s", "vehicle speeds of the c_crit calibration, increasing", 0.0, 200.0)
     critical_slope: tuple[float, ...] = spec(
         "N·m·s/rad", "c_crit per speed: the negative clutch damping the drive line tolerates", -1.0e6, -1.0e-9
@@ -54,7 +56,7 @@ class StickGuardParams:
                 f"stick_guard: speeds ({len(self.speeds)}) and critical_slope ({len(self.critical_slope)}) "
                 "must be lists of the same length, at least 2"
             )
-        if any(b <= a for a, b in zip(self.speeds, self.speeds[1:])):
+        if any(b <= a for a, b in zip(self.speeds[:-1], self.speeds[1:], strict=True)):
             raise ParameterError(f"stick_guard.speeds must increase strictly, got {list(self.speeds)}")
 
 

@@ -33,8 +33,9 @@ def test_the_shipped_calibration_is_the_plants() -> None:
     g = P.stick_guard
     fresh = guard_calibration(AXLE, SIM, g.speeds)
     shipped = np.array(g.critical_slope)
-    assert np.all(shipped >= fresh - 1e-12), f"recompute stick_guard.critical_slope: {np.round(fresh, 4).tolist()}"
-    assert np.allclose(shipped, fresh, atol=1.1e-4), f"recompute stick_guard.critical_slope: {np.round(fresh, 4).tolist()}"
+    hint = f"recompute stick_guard.critical_slope: {np.round(fresh, 4).tolist()}"
+    assert np.all(shipped >= fresh - 1e-12), hint
+    assert np.allclose(shipped, fresh, atol=1.1e-4), hint
 
 
 def test_the_interpolated_calibration_is_conservative() -> None:
@@ -50,7 +51,7 @@ def test_the_interpolated_calibration_is_conservative() -> None:
     fraction=st.floats(0.0, 1.0),
 )
 def test_a_guarded_clutch_keeps_the_margin(slip: float, v_x: float, fraction: float) -> None:
-    """Any |T_c| within the limit, as F_N (eq. 46), has c_f ≥ (1 − margin)·c_crit: outside the region with the margin."""
+    """Any |T_c| within the limit, as F_N (eq. 46), has c_f ≥ (1 − margin)·c_crit: outside the region, with margin."""
     limit = GUARD.torque_limit(slip, v_x)
     c = P.axle.clutch
     capacity = abs(slip_torque_of(c, c.normal_force_max, slip))
