@@ -15,6 +15,7 @@ from eaxle_analysis.bagread import read_bag
 from eaxle_params import paramfile
 from eaxle_params.schema import build
 from eaxle_runtime.interface import AXLE_STATE, MODE
+from eaxle_supervisor.supervisor_node import SupervisorNode
 from eaxle_tv.allocator_node import AllocatorNode
 from eaxle_tv.step import AllocatorConfig
 from eaxle_tv.stickguard import StickGuard
@@ -81,3 +82,16 @@ def test_the_guard_costs_nothing_in_scenario_ii(runs: Runs, tmp_path: Path) -> N
     unguarded = record(tmp_path / "off", SCENARIO_II[0], "2A", "C1", **OFF)
     assert _messages(guarded) == _messages(unguarded)
     assert metrics_of(guarded) == metrics_of(unguarded)
+
+
+def test_the_supervisor_leaves_2a_before_the_risk_band() -> None:
+    """The automatic supervisor's 2A exit slip lies above every slip the guard counts as at risk, at any F_N."""
+    values = paramfile.for_node("supervisor", SupervisorNode.DEFAULTS).values
+    slip_exit, slip_enter = float(values["tv.slip_exit"]), float(values["tv.slip_enter"])
+    ceiling = GUARD.slip_ceiling / 1.1  # the band's upper edge itself (slip_ceiling carries 10 % on top)
+    assert ceiling < slip_exit < slip_enter
+    speeds = np.array(GUARD.boundary.speeds)
+    forces = np.linspace(10.0, GUARD.clutch.normal_force_max, 300)
+    margin = GUARD.params.margin
+    edges = [b[1] for v in speeds for f in forces if (b := GUARD.boundary.slip_band(float(f), float(v), margin))]
+    assert max(edges) < slip_exit

@@ -32,7 +32,8 @@ supervisor:
       speed_min: 5.0            # m/s of |v_x|; the axle's clutch slip there is ≈ 28 rad/s
       speed_hysteresis: 1.0     # m/s
       slip_enter: 10.0          # rad/s, > 3× the Stribeck speed (3 rad/s, axle.yaml): far from stick
-      slip_exit: 5.0            # rad/s
+      slip_exit: 8.5            # rad/s, above every slip the stick-slip analysis finds unstable at any F_N ≤ F_N,max
+                                #   (7.4 rad/s with the allocator's 30 % margin, eaxle modal --stickslip; a test holds it)
     thermal:
       time_constant: 60.0       # s, cooling of the wet pack (placeholder for a thermal model)
       energy_limit: 500000.0    # J; Scenario II's 2A slips 1.6-3.1 kW (≈ 25 kJ over its 8 s window)
