@@ -9,6 +9,7 @@
 
   <depend>eaxle_params</depend>
   <depend>eaxle_model</depend>
+  <depend>eaxle_plant</depend>
   <depend>eaxle_runtime</depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

@@ -15,6 +15,7 @@ setup(
     install_requires=[
         "eaxle_params",
         "eaxle_model",
+        "eaxle_plant",
         "eaxle_runtime",
         "numpy>=1.26",
         "matplotlib>=3.7",

@@ -20,9 +20,10 @@ from pathlib import Path
 from eaxle_analysis.bagread import BagError
 from eaxle_analysis.export import document
 from eaxle_analysis.metrics import evaluate
+from eaxle_analysis.modal_report import torsional_section
 from eaxle_analysis.paper import ComparisonRow, compare
 from eaxle_analysis.plots import Plot, group_figures
-from eaxle_analysis.report import render_html, summary_text
+from eaxle_analysis.report import Section, render_html, summary_text
 from eaxle_analysis.results import RunResult, groups, with_baselines
 from eaxle_analysis.run import load_run
 from eaxle_model.axle import AxleParams, load_axle
@@ -43,6 +44,7 @@ class Analysis:
     report_path: Path
     summary: str
     partial: tuple[str, ...] = ()  # why some runs' metrics cover their evaluation window only in part
+    torsional: str = ""  # the torsional section's tables as text (empty when not made)
 
     @property
     def ok(self) -> bool:
@@ -97,6 +99,8 @@ class Evaluation:
     results: list[RunResult]
     comparison: list[ComparisonRow]
     errors: list[str]
+    axle: AxleParams
+    axle_source: str
 
     @property
     def partial(self) -> list[str]:
@@ -133,7 +137,7 @@ def evaluate_runs(
     results = with_baselines(results, base)
     errors = [e for r in results for e in r.errors] + errors
     axle, axle_source = _design(results)
-    return Evaluation(results, compare(results, axle, axle_source), errors)
+    return Evaluation(results, compare(results, axle, axle_source), errors, axle, axle_source)
 
 
 def analyze(
@@ -141,10 +145,13 @@ def analyze(
     out: str | Path,
     baseline: str | Path | None = None,
     progress: RunProgress | None = None,
+    torsional: bool = True,
 ) -> Analysis:
     """Analyse the runs at ``paths`` (bag folders or .mcap files) and write metrics, figures and report to ``out``.
 
-    ``baseline``: as for :func:`evaluate_runs`.
+    ``baseline``: as for :func:`evaluate_runs`. ``torsional``: add the design's torsional modes and the
+    stick-slip maps with the runs' 2A points (:mod:`eaxle_analysis.modal_report`, figures under
+    ``OUT/figures/modal/``).
     """
     ev = evaluate_runs(paths, baseline, progress)
     results, rows, errors = ev.results, ev.comparison, ev.errors
@@ -153,8 +160,17 @@ def analyze(
     by_scenario = groups(results)
     plots = {key: tuple(group_figures(key, group, out_dir / "figures")) for key, group in by_scenario.items()}
     metrics_path = ev.write_metrics(out_dir / "metrics.json")
+    sections: list[Section] = []
+    text = ""
+    if torsional:
+        read = [r.path for r in results if r.run is not None]
+        modal = torsional_section(read, ev.axle, out_dir / "figures" / "modal", source=ev.axle_source)
+        sections.append(modal.section)
+        text = modal.text
     report_path = out_dir / "report.html"
-    report_path.write_text(render_html(results, rows, plots, by_scenario, errors, ev.partial), encoding="utf-8")
+    report_path.write_text(
+        render_html(results, rows, plots, by_scenario, errors, ev.partial, sections), encoding="utf-8"
+    )
     return Analysis(
         results=tuple(results),
         comparison=tuple(rows),
@@ -164,4 +180,5 @@ def analyze(
         report_path=report_path,
         summary=summary_text(results, rows),
         partial=tuple(ev.partial),
+        torsional=text,
     )

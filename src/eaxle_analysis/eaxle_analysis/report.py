@@ -8,6 +8,7 @@ beside it for reuse in documents.
 from __future__ import annotations
 
 import base64
+import dataclasses
 import html
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -262,6 +263,26 @@ def _list(cls: str, title: str, items: Sequence[str]) -> str:
     return f'<div class="{cls}"><h2>{_e(title)}</h2><ul>{lis}</ul></div>'
 
 
+@dataclasses.dataclass(frozen=True)
+class Section:
+    """A further section of the report: title, paragraphs, tables (caption, head, rows), text, figures."""
+
+    title: str
+    paragraphs: Sequence[str] = ()
+    tables: Sequence[tuple[str, Sequence[str], Sequence[Sequence[str]]]] = ()
+    preformatted: str = ""
+    plots: Sequence[Plot] = ()
+
+
+def _section(s: Section) -> list[str]:
+    parts = [f"<h2>{_e(s.title)}</h2>", *(f"<p>{_e(p)}</p>" for p in s.paragraphs)]
+    for caption, head, rows in s.tables:
+        parts += [f"<h3>{_e(caption)}</h3>", _table(head, rows)]
+    if s.preformatted:
+        parts.append(f"<pre>{_e(s.preformatted)}</pre>")
+    return parts + [_image(p) for p in s.plots]
+
+
 def render_html(
     results: Sequence[RunResult],
     rows: Sequence[ComparisonRow],
@@ -269,8 +290,10 @@ def render_html(
     groups: Mapping[str, Sequence[RunResult]],
     errors: Sequence[str],
     partial: Sequence[str] = (),
+    sections: Sequence[Section] = (),
 ) -> str:
-    """The whole report as one HTML document (``partial``: why some metrics cover part of their window)."""
+    """The whole report as one HTML document (``partial``: why some metrics cover part of their window;
+    ``sections``: further sections after the scenarios')."""
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     warnings = [w for r in results if r.metrics for w in r.metrics.warnings]
     parts = [
@@ -305,6 +328,8 @@ def render_html(
         for r in group:
             parts.append(f"<h3>Mode timeline: {_e(r.label)}</h3>")
             parts.append(_timeline(r))
+    for section in sections:
+        parts.extend(_section(section))
     parts.append("<h2>Definitions</h2><dl>")
     parts.extend(f"<dt><b>{_e(k)}</b></dt><dd>{_e(v)}</dd>" for k, v in DEFINITIONS)
     parts.append("</dl>")

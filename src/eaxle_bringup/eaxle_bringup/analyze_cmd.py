@@ -20,7 +20,9 @@ def add_parser(sub: Any) -> None:
             "them) and compute the paper's metrics: Scenario I peak high-μ wheel torque (N·m and /T_0), "
             "low-μ wheel torque and escape time; Scenario II window means of |yaw-rate error|, ΔT_w, T_Σ "
             "and α with the ΔT_w gain over the Mode 1 run; for every run the motor envelope, clutch "
-            "torque against capacity, slip energy and the mode timeline. Writes OUT/metrics.json, "
+            "torque against capacity, slip energy and the mode timeline; for the runs' axle design the "
+            "torsional modes per clutch configuration, Bode and Campbell plots and the Mode 2A stick-slip "
+            "maps with the runs' 2A points (OUT/figures/modal/, as eaxle modal). Writes OUT/metrics.json, "
             "OUT/report.html (self-contained, figures embedded) and OUT/figures/*.png, and prints a "
             "summary beside the paper's numbers. Exits 1 when an input is bad (results stay partial) or when a "
             "run covers its evaluation window only in part (a cut or short run: its metrics are marked partial) "
@@ -39,6 +41,11 @@ def add_parser(sub: Any) -> None:
         "--accept-partial",
         action="store_true",
         help="exit 0 although some runs cover their evaluation window only in part (their metrics stay marked)",
+    )
+    p.add_argument(
+        "--no-modal",
+        action="store_true",
+        help="leave out the torsional modes and stick-slip maps (≈ 20 s of computation)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(handler=run)
@@ -69,8 +76,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"eaxle analyze: error: --out {args.out} exists and is not a directory", file=sys.stderr)
         return 2
     progress = None if args.quiet else _Progress(sys.stderr)
-    result = analyze(args.runs, args.out, baseline=args.baseline, progress=progress)
+    result = analyze(args.runs, args.out, baseline=args.baseline, progress=progress, torsional=not args.no_modal)
     print(result.summary)
+    if result.torsional:
+        print(f"\nTorsional modes and the stick-slip boundary (figures in {args.out / 'figures' / 'modal'}):\n")
+        print(result.torsional)
     print(f"\nReport:  {result.report_path}\nMetrics: {result.metrics_path}")
     status = 0
     if result.errors:
