@@ -7,7 +7,10 @@ of five runs (the machine is shared). Prints ``figure <name> <value> <unit>`` li
 - ``stickslip_table_s``: building the table (40 speeds, one linear model and one crossing search each);
 - ``stickslip_unstable_us``: one ``unstable(F_N, Δω, v, margin)`` call;
 - ``stickslip_max_force_us``: one ``max_normal_force(Δω, v, margin)`` call;
-- ``stickslip_band_us``: one ``slip_band(F_N, v, margin)`` call (the Lambert-W edges).
+- ``stickslip_band_us``: one ``slip_band(F_N, v, margin)`` call (the Lambert-W edges);
+- ``stickguard_far_us``, ``stickguard_near_us``: the allocator's guard per Mode 2A step
+  (:meth:`eaxle_tv.stickguard.StickGuard.torque_limit`), far from stick (Scenario II's 125 rad/s,
+  one comparison) and near it (4 rad/s, the force limit).
 """
 
 from __future__ import annotations
@@ -15,8 +18,13 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
+from eaxle_params import paramfile
+from eaxle_params.schema import build as build_params
 from eaxle_plant import simparams
 from eaxle_plant.stickslip import boundary_table
+from eaxle_tv.allocator_node import AllocatorNode
+from eaxle_tv.step import AllocatorConfig
+from eaxle_tv.stickguard import StickGuard
 
 CALLS = 20000
 
@@ -55,6 +63,21 @@ def main() -> None:
 
     for name, fn in (("unstable", unstable), ("max_force", max_force), ("band", band)):
         print(f"figure stickslip_{name}_us {1e6 * fastest(5, fn) / CALLS:.2f} us")
+
+    values = paramfile.for_node("allocator", AllocatorNode.DEFAULTS)
+    p = build_params(AllocatorConfig, values.values, values.sources)
+    guard = StickGuard(p.axle, p.stick_guard)
+
+    def far() -> None:
+        for k in range(CALLS):
+            guard.torque_limit(-125.0 - 1e-4 * (k % 7), 22.2)
+
+    def near() -> None:
+        for k in range(CALLS):
+            guard.torque_limit(-4.0 - 1e-4 * (k % 7), 3.5)
+
+    for name, fn in (("far", far), ("near", near)):
+        print(f"figure stickguard_{name}_us {1e6 * fastest(5, fn) / CALLS:.2f} us")
 
 
 if __name__ == "__main__":
