@@ -12,8 +12,10 @@ import numpy as np
 from mcap.reader import make_reader
 
 from eaxle_analysis.bagread import read_bag
+from eaxle_analysis.torsional import read_overlay
 from eaxle_params import paramfile
 from eaxle_params.schema import build
+from eaxle_plant import simparams
 from eaxle_runtime.interface import AXLE_STATE, MODE
 from eaxle_supervisor.supervisor_node import SupervisorNode
 from eaxle_tv.allocator_node import AllocatorNode
@@ -52,8 +54,13 @@ def stick_events(t: np.ndarray, locked: np.ndarray, start: float) -> int:
 
 def test_the_guard_stops_stick_slip_near_stick(tmp_path: Path) -> None:
     """Unguarded, the hairpin's forced 2A falls into stick-slip (a growing shaft-torque oscillation); guarded, not."""
-    off = _axle(record(tmp_path / "off", HAIRPIN, "2A", "C1", **OFF))
-    on = _axle(record(tmp_path / "on", HAIRPIN, "2A", "C1"))
+    off_bag = record(tmp_path / "off", HAIRPIN, "2A", "C1", **OFF)
+    on_bag = record(tmp_path / "on", HAIRPIN, "2A", "C1")
+    off, on = _axle(off_bag), _axle(on_bag)
+    # on the stick-slip map (the report's, eaxle modal's): unguarded 2A points inside the region, guarded none
+    open_force = simparams.load()[1].driveline.clutch_open_force
+    assert read_overlay(off_bag, 1, GUARD.boundary, open_force).inside > 100
+    assert read_overlay(on_bag, 1, GUARD.boundary, open_force).count == 0  # the clutch was never closed
     # both run the same until the clutch is asked for torque near stick
     before_off = oscillation(off["t"], off["shaft_torque_left"], 3.0, 4.0)
     after_off = oscillation(off["t"], off["shaft_torque_left"], 6.0, 9.0)

@@ -45,6 +45,7 @@ class Analysis:
     summary: str
     partial: tuple[str, ...] = ()  # why some runs' metrics cover their evaluation window only in part
     torsional: str = ""  # the torsional section's tables as text (empty when not made)
+    torsional_plots: tuple[Plot, ...] = ()  # its figures, under OUT/figures/modal/
 
     @property
     def ok(self) -> bool:
@@ -181,4 +182,5 @@ def analyze(
         summary=summary_text(results, rows),
         partial=tuple(ev.partial),
         torsional=text,
+        torsional_plots=tuple(p for section in sections for p in section.plots),
     )

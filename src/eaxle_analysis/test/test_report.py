@@ -52,12 +52,31 @@ def test_report_lists_every_paper_number_and_embeds_the_figures(analysis: Analys
         n = printed[number]
         cell = f"{number} {n.unit}" if n.unit != "1" else number
         assert f'<td class="n">{cell}</td>' in text, number  # in the table's paper column
-    n_plots = sum(len(p) for p in analysis.plots.values())
+    n_plots = sum(len(p) for p in analysis.plots.values()) + len(analysis.torsional_plots)
     assert text.count('src="data:image/png;base64,') == n_plots
     assert 'src="http' not in text and "<link" not in text  # self-contained
     for label in ("s1_mode1", "s1_mode2b", "s2_mode1", "s2_mode2a"):
         assert label in text
     assert "yaw demand beyond Mode 1" in text  # the mode timeline with its reasons
+
+
+def test_the_report_holds_the_torsional_section(analysis: Analysis) -> None:
+    """Modal table per configuration, Bode, mode shapes, Campbell, both stick-slip maps with the 2A run on them."""
+    text = analysis.report_path.read_text(encoding="utf-8")
+    assert "Torsional modes and the Mode 2A stick-slip boundary" in text
+    for title in ("Mode 1, both clutches open", "Mode 2A, C1 slipping", "Mode 2B, C1 locked", "Mode 3, both"):
+        assert f"<h3>{title}" in text and title in analysis.torsional
+    names = sorted(str(p.path.relative_to(p.path.parents[1])) for p in analysis.torsional_plots)
+    configs = ("2A_C1", "2B_C1", "3", "open")
+    assert names == sorted(
+        [*(f"modal/bode_{c}.png" for c in configs), *(f"modal/modes_{c}.png" for c in configs),
+         "modal/campbell.png", "c1/stickslip.png", "c2/stickslip.png"]
+    )  # fmt: skip
+    for p in analysis.torsional_plots:
+        assert not_blank(p.path), p.path
+    for clutch in ("C1", "C2"):  # every run is on both maps (the synthetic ones carry no clutch force)
+        assert f"Stick-slip boundary of {clutch} in Mode 2A" in analysis.torsional
+    assert analysis.torsional.count("run s2_mode2a:") == 2
 
 
 def test_paper_table_takes_ours_from_the_matching_runs(analysis: Analysis) -> None:
