@@ -1,7 +1,8 @@
 """Figures of the torsional analysis: Bode plots, Campbell diagram, mode shapes, stick-slip map, checks.
 
 Plain arrays in, PNG files out (matplotlib's object API, headless): the analysis itself is
-``eaxle_plant.modal`` and ``eaxle_plant.stickslip``; ``eaxle modal --plot DIR`` calls these.
+``eaxle_plant.modal`` and ``eaxle_plant.stickslip``; :mod:`eaxle_analysis.torsional` calls these for
+``eaxle modal --plot DIR`` and the report.
 """
 
 from __future__ import annotations

@@ -2,15 +2,16 @@
 
 A sliding clutch's torque falls with its slip speed (the Stribeck law of eq. 46), a negative damper
 c_f = K_c F_N μ_eq'(|Δω_c|) across the clutch; where it exceeds what the drive line damps,
-c_f < c_crit(v_x), Mode 2A turns into stick-slip (``eaxle_plant.stickslip``, the plant README's
-"Stick-slip boundary"). The paper's design objective (§4.4, §6) is that 2A stays away from that
+c_f < c_crit(v_x), Mode 2A turns into stick-slip (``eaxle_plant.stickslip``; src/eaxle_plant/README.md,
+"Torsional modes and the stick-slip boundary"). The paper's design objective (§4.4, §6) is that 2A stays away from that
 static-to-kinetic transition. c_f grows with F_N, so at a given (Δω_c, v_x) the region is
 F_N > F_N,crit = c_crit/(K_c μ_eq'); the guard caps the clutch torque the allocator may give to
 
     |T_c| ≤ K_c μ_eq(Δω_c) F_N,lim,   F_N,lim = (1 − margin)·c_crit(v_x)/(K_c μ_eq'(|Δω_c|)),
 
 so the Stribeck slope keeps ``margin`` of c_crit in reserve (no limit where F_N,lim lies beyond
-the torque-capacity edge, where the slope is zero). The allocator then solves with that capacity,
+the torque-capacity edge, where the slope is zero), and to nothing below the slip of the law's
+steepest fall (:meth:`StickGuard.torque_limit`). The allocator then solves with that capacity,
 so the motors make up what the clutch no longer moves (eq. 15), instead of the command being
 clipped after the fact.
 
@@ -19,7 +20,8 @@ computed from the plant's linear model by :func:`eaxle_plant.stickslip.guard_cal
 makes the linear interpolation conservative. The friction law is the axle's (``axle.yaml``), so a
 pack with another law gets its own region from the same table. Above ``slip_ceiling`` no
 F_N ≤ F_N,max is unstable at any calibrated speed: one comparison and no limit, which is every
-step of the shipped Scenario II runs (2A slips at ≈ 125 rad/s there).
+step of the shipped Scenario II runs (2A slips at ≈ 125 rad/s there). Disabled, the guard never
+limits.
 """
 
 from __future__ import annotations
