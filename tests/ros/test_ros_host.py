@@ -95,14 +95,14 @@ kill -INT $tick; wait $tick
 
 def test_a_parameter_the_node_does_not_declare_is_refused(ros_ws: Path) -> None:
     """As in the embedded graph: a value given to the node by name that it has no parameter for."""
-    res = in_namespace(f'python3 {HERE}/ros_nodes.py tick --ros-args -p stpes:=10; echo "exit $?"', timeout=60)
+    res = in_namespace(f"python3 {HERE}/ros_nodes.py tick --ros-args -p stpes:=10; echo \"exit $?\"", timeout=60)
     assert "exit 2" in res.stdout, res.stdout + res.stderr
     assert "node 'tick' has no parameter 'stpes'" in res.stdout + res.stderr
 
 
 def test_the_parameters_rclpy_declares_itself_are_accepted(ros_ws: Path) -> None:
     """``use_sim_time`` (as controller.launch.py gives it) is rclpy's own parameter, not an unknown one."""
-    script = f'timeout -s INT 5 python3 {HERE}/ros_nodes.py answer --ros-args -p use_sim_time:=false; echo "exit $?"'
+    script = f"timeout -s INT 5 python3 {HERE}/ros_nodes.py answer --ros-args -p use_sim_time:=false; echo \"exit $?\""
     res = in_namespace(script, timeout=60)
     assert "exit 124" in res.stdout, res.stdout + res.stderr  # ran until stopped
     assert "has no parameter" not in res.stdout + res.stderr

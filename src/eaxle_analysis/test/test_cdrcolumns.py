@@ -34,7 +34,6 @@ def header(t_ns: int, frame_id: str = "") -> Header:
     sec, nanosec = divmod(t_ns, 1_000_000_000)
     return Header(stamp=Time(sec=sec, nanosec=nanosec), frame_id=frame_id)
 
-
 finite = st.floats(allow_nan=False, width=64)
 text = st.text(st.characters(exclude_categories=["Cs"], exclude_characters="\x00"), max_size=12)  # UTF-8, NUL-ended
 
@@ -53,8 +52,7 @@ def axle_states(draw: st.DrawFn) -> tuple[str, int, float, bool, float]:
 def test_axle_state_fields_equal_what_was_serialized(values: list[tuple[str, int, float, bool, float]]) -> None:
     raws = []
     for frame, mode, torque, locked, energy in values:
-        msg = CLASSES[AXLE](
-            header=header(123_456_789, frame),
+        msg = CLASSES[AXLE](header=header(123_456_789, frame),
             mode=mode,
             motor_torque_left=torque,
             clutch_locked_c1=locked,
@@ -75,7 +73,8 @@ def test_axle_state_fields_equal_what_was_serialized(values: list[tuple[str, int
 def test_two_strings_of_any_length(values: list[tuple[str, int, float, str]]) -> None:
     """ModeState: a string in the header and one after the fixed fields move every later offset."""
     raws = [
-        serialize(MODE, CLASSES[MODE](header=header(0, f), mode=m, time_in_mode=t, reason=r)) for f, m, t, r in values
+        serialize(MODE, CLASSES[MODE](header=header(0, f), mode=m, time_in_mode=t, reason=r))
+        for f, m, t, r in values
     ]
     cols = ColumnDecoder(TYPES.store, MODE, ["mode", "time_in_mode", "reason", "header.frame_id"]).decode(raws)
     assert cols["mode"].tolist() == [v[1] for v in values]
