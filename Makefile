@@ -48,7 +48,7 @@ demo: $(STAMP)
 	@echo "Everything is in $(OUT)/:"
 	@echo "  $(OUT)/analysis/report.html    the report: every metric, the paper's figures from our runs, the comparison"
 	@echo "  $(OUT)/analysis/metrics.json   the metrics;  $(OUT)/analysis/figures/*.png  the figures"
-	@echo "  $(OUT)/analysis/figures/modal/ torsional modes: Bode, mode shapes, Campbell, stick-slip maps (c1/, c2/) with the 2A run"
+	@echo "  $(OUT)/analysis/figures/modal/ torsional modes: Bode, Campbell, stick-slip maps (c1/, c2/) with the 2A run"
 	@echo "  $(OUT)/<run>/                  rosbag2 MCAP bags (ros2 bag info, Foxglove, PlotJuggler) + metrics.json"
 	@echo "  $(OUT)/design/                 Figure 6 (indices vs λ) and Figure 7 (boundaries)"
 

@@ -68,7 +68,7 @@ def torsional_section(
         analyse(axle, sim, c, rolling_point(axle, sim, 0.0 if c == "3" else speed, c, normal_force=DEFAULT_FORCE))
         for c in configs
     ]
-    figures = plot_results(axle, sim, results, out, DEFAULT_FORCE)
+    figures = plot_results(axle, sim, results, out, DEFAULT_FORCE, shapes=False)  # the table names the shapes
     texts = [format_result(r) for r in results]
     for clutch in (1, 2):
         ss = stickslip(axle, sim, clutch, None, runs)
@@ -107,6 +107,5 @@ def _caption(path: Path) -> str:
         return "Campbell diagram: the torsional modes over vehicle speed, straight running"
     if name == "stickslip":
         return f"Mode 2A stick-slip boundary of {path.parent.name.upper()} with the runs' 2A points"
-    kind, _, config = name.partition("_")
-    what = {"bode": "Bode plots (motor torques to half-shaft torques and clutch slip)", "modes": "Mode shapes"}
-    return f"{what.get(kind, kind)}: {config_title(config.replace('_', ':'))}"
+    _, _, config = name.partition("_")
+    return f"Bode plots (motor torques to half-shaft torques and clutch slip): {config_title(config.replace('_', ':'))}"

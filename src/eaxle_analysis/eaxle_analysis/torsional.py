@@ -114,9 +114,15 @@ def result_json(r: ConfigResult) -> dict[str, Any]:
 
 # ---- figures ------------------------------------------------------------------------------------
 def plot_results(
-    axle: AxleParams, sim: SimParams, results: Sequence[ConfigResult], out: Path, normal_force: float = DEFAULT_FORCE
+    axle: AxleParams,
+    sim: SimParams,
+    results: Sequence[ConfigResult],
+    out: Path,
+    normal_force: float = DEFAULT_FORCE,
+    shapes: bool = True,
 ) -> list[Path]:
-    """Bode plots and mode shapes per configuration, the Campbell diagram over speed (2A at ``normal_force``)."""
+    """Bode plots and (``shapes``) mode shapes per configuration, the Campbell diagram over speed (2A at
+    ``normal_force``)."""
     out.mkdir(parents=True, exist_ok=True)
     written = []
     for r in results:
@@ -135,7 +141,7 @@ def plot_results(
             for m in r.modes
             if m.oscillatory and m.frequency < 100.0
         ]
-        if bars:
+        if bars and shapes:
             written.append(
                 mf.figure_mode_shapes(bars, f"Mode shapes: {config_title(r.config)}", out / f"modes_{tag}.png")
             )

@@ -31,7 +31,7 @@ def test_truncated_bag_gives_partial_results_and_an_error(runs: Runs, tmp_path: 
     (mcap,) = cut.glob("*.mcap")
     data = mcap.read_bytes()
     mcap.write_bytes(data[: len(data) * 3 // 4])
-    result = analyze([cut, runs.s1_mode2b], tmp_path / "out")
+    result = analyze([cut, runs.s1_mode2b], tmp_path / "out", torsional=False)
     assert not result.ok
     assert any(str(cut) in e and "truncated" in e for e in result.errors)
     first = result.results[0].metrics
@@ -75,7 +75,7 @@ def test_empty_window(tmp_path: Path) -> None:
 
 
 def test_unreadable_run_is_reported_beside_sound_ones(runs: Runs, tmp_path: Path) -> None:
-    result = analyze([tmp_path / "nothing", runs.s2_mode1], tmp_path / "out")
+    result = analyze([tmp_path / "nothing", runs.s2_mode1], tmp_path / "out", torsional=False)
     assert not result.ok
     assert result.results[0].run is None and "no such file" in (result.results[0].read_error or "")
     assert result.results[1].metrics is not None and result.results[1].metrics.window is not None

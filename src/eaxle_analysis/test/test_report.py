@@ -61,7 +61,7 @@ def test_report_lists_every_paper_number_and_embeds_the_figures(analysis: Analys
 
 
 def test_the_report_holds_the_torsional_section(analysis: Analysis) -> None:
-    """Modal table per configuration, Bode, mode shapes, Campbell, both stick-slip maps with the 2A run on them."""
+    """Modal table per configuration, Bode, Campbell, both stick-slip maps with the 2A run on them."""
     text = analysis.report_path.read_text(encoding="utf-8")
     assert "Torsional modes and the Mode 2A stick-slip boundary" in text
     for title in ("Mode 1, both clutches open", "Mode 2A, C1 slipping", "Mode 2B, C1 locked", "Mode 3, both"):
@@ -69,8 +69,7 @@ def test_the_report_holds_the_torsional_section(analysis: Analysis) -> None:
     names = sorted(str(p.path.relative_to(p.path.parents[1])) for p in analysis.torsional_plots)
     configs = ("2A_C1", "2B_C1", "3", "open")
     assert names == sorted(
-        [*(f"modal/bode_{c}.png" for c in configs), *(f"modal/modes_{c}.png" for c in configs),
-         "modal/campbell.png", "c1/stickslip.png", "c2/stickslip.png"]
+        [*(f"modal/bode_{c}.png" for c in configs), "modal/campbell.png", "c1/stickslip.png", "c2/stickslip.png"]
     )  # fmt: skip
     for p in analysis.torsional_plots:
         assert not_blank(p.path), p.path

@@ -48,6 +48,8 @@ def test_two_scenarios_four_runs(bags: dict[str, Path], tmp_path: Path, capsys: 
     assert main(["analyze", *runs, "--out", str(tmp_path)]) == 0
     cap = capsys.readouterr()
     assert "Comparison with the paper" in cap.out and f"Report:  {tmp_path / 'report.html'}" in cap.out
+    assert "Torsional modes and the stick-slip boundary" in cap.out and "Mode 2A, C1 slipping" in cap.out
+    assert (tmp_path / "figures" / "modal" / "campbell.png").is_file()
     assert "read m1: 2100 messages" in cap.err  # progress: one line per run off a terminal
     doc = json.loads((tmp_path / "metrics.json").read_text())
     by = {r["label"]: r for r in doc["runs"]}
@@ -58,7 +60,9 @@ def test_two_scenarios_four_runs(bags: dict[str, Path], tmp_path: Path, capsys: 
 
 def test_bare_mcap_and_explicit_baseline(bags: dict[str, Path], tmp_path: Path) -> None:
     (mcap,) = bags["w2a"].glob("*.mcap")
-    assert main(["analyze", str(mcap), "--baseline", str(bags["w1"]), "--out", str(tmp_path), "--quiet"]) == 0
+    args = ["analyze", str(mcap), "--baseline", str(bags["w1"]), "--out", str(tmp_path), "--quiet", "--no-modal"]
+    assert main(args) == 0
+    assert not (tmp_path / "figures" / "modal").exists()  # --no-modal
     doc = json.loads((tmp_path / "metrics.json").read_text())
     window = next(r for r in doc["runs"] if r["label"] == "w2a")["metrics"]["window"]
     assert (window["delta_tw_gain"], window["baseline"]) == (pytest.approx(1.41), "w1")
@@ -72,7 +76,7 @@ def test_truncated_bag_exits_non_zero_with_partial_results(
     (mcap,) = cut.glob("*.mcap")
     mcap.write_bytes(mcap.read_bytes()[: mcap.stat().st_size * 3 // 4])
     out = tmp_path / "out"
-    assert main(["analyze", str(cut), str(bags["m2b"]), "--out", str(out), "--quiet"]) == 1
+    assert main(["analyze", str(cut), str(bags["m2b"]), "--out", str(out), "--quiet", "--no-modal"]) == 1
     err = capsys.readouterr().err
     assert "results are partial" in err and str(cut) in err and "truncated" in err
     doc = json.loads((out / "metrics.json").read_text())
@@ -89,7 +93,7 @@ def test_out_must_be_a_directory(bags: dict[str, Path], tmp_path: Path, capsys: 
 
 
 def test_missing_run_exits_one(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["analyze", str(tmp_path / "nope"), "--out", str(tmp_path / "o"), "--quiet"]) == 1
+    assert main(["analyze", str(tmp_path / "nope"), "--out", str(tmp_path / "o"), "--quiet", "--no-modal"]) == 1
     assert "no such file" in capsys.readouterr().err
 
 
@@ -97,7 +101,7 @@ def test_a_partly_recorded_window_exits_non_zero_unless_accepted(
     bags: dict[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     runs = [str(bags["w1"]), str(bags["w2a_cut"])]
-    assert main(["analyze", *runs, "--out", str(tmp_path / "strict"), "--quiet"]) == 1
+    assert main(["analyze", *runs, "--out", str(tmp_path / "strict"), "--quiet", "--no-modal"]) == 1
     cap = capsys.readouterr()
     assert "1 partial window(s), exit status 1; --accept-partial accepts" in cap.err
     assert "t ∈ [0.6, 0.9] s is only partly recorded (data t ∈ [0.600, 0.650] s, 17 % of it)" in cap.err
@@ -115,7 +119,8 @@ def test_a_partly_recorded_window_exits_non_zero_unless_accepted(
     assert "Partial runs" in html and "w2a_cut (Mode 2A) — PARTIAL" in html
     assert "PARTIAL: t ∈ [0.600, 0.650] of [0.6, 0.9] s" in html
 
-    assert main(["analyze", *runs, "--out", str(tmp_path / "accepted"), "--quiet", "--accept-partial"]) == 0
+    accepted = ["--out", str(tmp_path / "accepted"), "--quiet", "--no-modal", "--accept-partial"]
+    assert main(["analyze", *runs, *accepted]) == 0
     assert "accepted (--accept-partial)" in capsys.readouterr().err
 
 
@@ -124,4 +129,4 @@ def test_accept_partial_does_not_hide_errors(bags: dict[str, Path], tmp_path: Pa
     shutil.copytree(bags["long"], cut)
     (mcap,) = cut.glob("*.mcap")
     mcap.write_bytes(mcap.read_bytes()[: mcap.stat().st_size // 2])
-    assert main(["analyze", str(cut), "--out", str(tmp_path / "out"), "--quiet", "--accept-partial"]) == 1
+    assert main(["analyze", str(cut), "--out", str(tmp_path / "out"), "--quiet", "--no-modal", "--accept-partial"]) == 1

@@ -146,7 +146,7 @@ def test_a_run_killed_outright_is_recovered_and_analysed(
         assert len(stamps) >= 700
 
     out = tmp_path / "analysis"
-    status = main(["analyze", str(bag), "--out", str(out), "--quiet"])
+    status = main(["analyze", str(bag), "--out", str(out), "--quiet", "--no-modal"])
     assert status == 1  # the window t ∈ [24, 28] s was never reached
     doc = json.loads((out / "metrics.json").read_text())
     (run,) = doc["runs"]
