@@ -213,7 +213,7 @@ def figure_clutch_temperatures(trs: Sequence[Trace], path: Path) -> Plot | None:
             continue
     if not usable:
         return None
-    fig, (c1, c2) = _figure(1, 2, "Clutch pack temperatures")
+    fig, (c1, c2) = figure_grid(1, 2, "Clutch pack temperatures")
     for tr, temp in usable:
         t = tr.time(temp.t)
         c1.plot(t, temp.clutch_temperature_c1, color=tr.color, label=tr.label)
@@ -228,7 +228,7 @@ def figure_clutch_temperatures(trs: Sequence[Trace], path: Path) -> Plot | None:
             ax.axhline(limits.resume, color="0.4", ls=":", lw=1, label=f"2A resumes below {limits.resume:g} °C")
         ax.set(title=name, xlabel=_time_label(usable[0][0].kind, [u[0] for u in usable]), ylabel="temperature (°C)")
     title = "Clutch pack temperatures" + ("" if limits else " (the runs carry no supervisor limit)")
-    return _save(fig, path, title)
+    return save_plot(fig, path, title)
 
 
 def figure_boundary(trs: Sequence[Trace], path: Path) -> Plot | None:

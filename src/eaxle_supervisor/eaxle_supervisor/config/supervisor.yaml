@@ -33,7 +33,8 @@ supervisor:
       speed_min: 5.0            # m/s of |v_x|; the axle's clutch slip there is ≈ 28 rad/s
       speed_hysteresis: 1.0     # m/s
       slip_enter: 10.0          # rad/s, > 3× the Stribeck speed (3 rad/s, axle.yaml): far from stick
-      slip_exit: 5.0            # rad/s
+      slip_exit: 8.5            # rad/s, above every slip the stick-slip analysis finds unstable at any F_N ≤ F_N,max
+                                #   (7.4 rad/s with the allocator's 30 % margin, eaxle modal --stickslip; a test holds it)
     thermal:                    # the packs' temperatures come from AxleState (the plant's lumped model, sim.clutch_thermal)
       temperature_limit: 180.0  # °C, wet pack with paper-based friction plates: bulk temperature limit ≈ 180-200 °C
                                 #   (glazing of the friction material, ATF oxidation above ≈ 150-180 °C)
