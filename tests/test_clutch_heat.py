@@ -20,13 +20,11 @@ from eaxle_runtime.interface import AXLE_STATE, DIAGNOSTICS, MODE
 from eaxle_supervisor.params import ThermalParams
 from eaxle_supervisor.supervisor_node import SupervisorConfig
 
-from .closedloop import DETERMINISTIC
-
 
 def closed_loop(duration: float, **overrides: Any) -> tuple[list[Any], list[Any], list[Any], ThermalParams]:
     """(AxleState, ModeState, DiagnosticArray messages, the supervisor's thermal parameters) of one run."""
     cfg = RunConfig(scenario=scenarios.resolve("scenario2_80kmh_5deg"), mode="auto", duration=duration,
-                    overrides={**DETERMINISTIC, **overrides})  # fmt: skip
+                    overrides=overrides)  # fmt: skip
     graph, _ = build(cfg)
     with graph:
         axle = graph.collect(AXLE_STATE.name, AXLE_STATE.type)
