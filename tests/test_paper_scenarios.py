@@ -57,9 +57,10 @@ def test_scenario_2_step_steer(runs: Runs, scenario: str) -> None:
 #: Where the yaw-rate reference asks more than Mode 2A can sustain. With the normal loads carrying
 #: the roll moment exactly (a lifted inner front wheel hands its share of the transfer to the rear),
 #: the inner rear tire runs at 99-100 % of its friction in the window and 2A holds 41.2 deg/s at
-#: 80 km/h against the reference's 42.18 (49.5 against 50.1 at 60 km/h): the error left is that
-#: offset (1.05 and 0.67 deg/s, 3.6× below Mode 1's). The reference must respect the grip the car
-#: has (the root README's Scenario II notes).
+#: 80 km/h against the reference's 42.18: the error left is that offset (1.05 deg/s, 3.6× below
+#: Mode 1's). At 60 km/h traction control, which takes drive torque off the slipping inner wheel
+#: instead of shifting it onto the outer one, leaves 2A 0.29 deg/s (8.4×). The reference must
+#: respect the grip the car has (the root README's Scenario II notes).
 REFERENCE_ABOVE_2A = pytest.mark.xfail(
     strict=True, reason="the yaw-rate reference exceeds what 2A sustains with exact roll balance"
 )
@@ -70,7 +71,7 @@ REFERENCE_ABOVE_2A = pytest.mark.xfail(
     [
         pytest.param(SCENARIO_II[0], marks=REFERENCE_ABOVE_2A),
         SCENARIO_II[1],
-        pytest.param(SCENARIO_II[2], marks=REFERENCE_ABOVE_2A),
+        SCENARIO_II[2],
     ],
 )
 def test_scenario_2_tracks_5x_better_in_2a(runs: Runs, scenario: str) -> None:

@@ -39,7 +39,7 @@ from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, TvState, YawControlle
 
 NS = 1e-9
 #: Enum members of the per-step path (a member lookup costs more than the comparison).
-_SAFE, _SLIP, _C1 = Mode.SAFE, Mode.MODE_2A, Clutch.C1
+_SAFE, _SLIP, _LOCK, _C1 = Mode.SAFE, Mode.MODE_2A, Mode.MODE_2B, Clutch.C1
 
 
 @schema
@@ -92,6 +92,7 @@ class ControlStep:
         self.allocation: Allocation = self.allocator.allocate(0.0, 0.0, Mode.SAFE, Clutch.NONE, 0.0, 0.0)
         self._timeout_ns = round(p.mode_timeout / NS)
         self._ramp = p.safe_torque_ramp
+        self._yaw_speed = p.yaw_control.min_speed
         self._clock = clock
 
     def mode_received(self, stamp_ns: int, mode: Mode, clutch: Clutch) -> None:
@@ -146,8 +147,13 @@ class ControlStep:
         else:
             slip = slip_c1 if clutch == _C1 else slip_c2
             cap = self.stick_guard.torque_limit(slip, v_x) if mode == _SLIP else math.inf
+            # Where the yaw controller acts, traction control takes drive torque away and leaves ΔT_w to
+            # it; at a launch (below its speed) the allocation may move a capped wheel's share onto the
+            # gripping one (select-high), and in 2B only the gripping wheel's bound applies anyway.
+            launch = mode == _LOCK or abs(v_x) < self._yaw_speed
+            drive = t_sum if launch else min(t_sum, tc.drive_limit(tv.delta_tw_request))
             a = self.allocator.allocate(
-                t_sum, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, limits, tc.limits, cap
+                drive, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, limits, tc.limits, cap
             )
         solve = clock() - start if clock is not None else 0.0
         self.allocation = a

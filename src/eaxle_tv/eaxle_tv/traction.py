@@ -98,6 +98,15 @@ class TractionOutput(NamedTuple):
         """(T_wL,max, T_wR,max) as :meth:`~eaxle_tv.allocation.Allocator.allocate` takes them."""
         return self.limit_left, self.limit_right
 
+    def drive_limit(self, delta_tw: float) -> float:
+        """The largest T_Σ = T_wL + T_wR whose wheel torques at ΔT_w = T_wL − T_wR keep both bounds, ≥ 0.
+
+        Traction control takes drive torque away; it never adds a yaw moment. Given the bounds alone,
+        the allocation would keep T_Σ first and shift the capped wheel's share onto the other one,
+        turning a slipping inner wheel into an unrequested ΔT_w toward oversteer.
+        """
+        return max(0.0, min(2.0 * self.limit_left - delta_tw, 2.0 * self.limit_right + delta_tw))
+
 
 class TractionControl:
     """``step(state, v_x, a_x, yaw_rate, ω_w, T_s, T_w, dt) → (state, output)``, no side effects."""

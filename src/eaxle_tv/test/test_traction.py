@@ -13,7 +13,7 @@ from eaxle_params import paramfile
 from eaxle_params.schema import build
 from eaxle_tv.allocator_node import AllocatorNode
 from eaxle_tv.step import AllocatorConfig
-from eaxle_tv.traction import TractionControl, TractionState
+from eaxle_tv.traction import TractionControl, TractionOutput, TractionState
 from eaxle_tv.vehicle import G
 
 P = build(AllocatorConfig, *(lambda v: (v.values, v.sources))(paramfile.for_node("allocator", AllocatorNode.DEFAULTS)))
@@ -130,3 +130,21 @@ def test_non_finite_inputs_hold_the_state() -> None:
     assert held == state and out.limit_left == state.left.integral
     held, out = control.step(state, 5.0, 0.0, 0.0, (math.inf, 5.0 / R), (0.0, 0.0), (0.0, 0.0), DT)
     assert held.left == state.left
+
+
+@given(
+    st.floats(0.0, 1500.0), st.floats(0.0, 1500.0), st.floats(-600.0, 600.0)
+)
+def test_drive_limit_is_the_largest_drive_torque_inside_both_wheel_bounds(
+    limit_left: float, limit_right: float, delta_tw: float
+) -> None:
+    """At T_Σ = drive_limit(ΔT_w) both wheels keep their bounds and a little more breaks one: no ΔT_w is added."""
+    out = TractionOutput(0.0, 0.0, 1.0, 1.0, limit_left, limit_right)
+    s = out.drive_limit(delta_tw)
+    assert s >= 0.0
+    t_left, t_right = 0.5 * (s + delta_tw), 0.5 * (s - delta_tw)
+    if s > 0.0:
+        assert t_left <= limit_left + 1e-9 and t_right <= limit_right + 1e-9
+        more = s + 1e-6
+        assert 0.5 * (more + delta_tw) > limit_left or 0.5 * (more - delta_tw) > limit_right
+    assert TractionOutput(0.0, 0.0, 1.0, 1.0, math.inf, math.inf).drive_limit(delta_tw) == math.inf
