@@ -67,7 +67,7 @@
        <curve name="/eaxle/axle_state/motor_torque_limit_right" color="#17becf" />
       </plot>
      </DockArea>
-     <DockArea name="clutch slip speed [rad/s] and torque [N·m]">
+     <DockArea name="clutch slip speed [rad/s], torque [N·m], pack temperature [°C]">
       <plot style="Lines" mode="TimeSeries" flip_x="false" flip_y="false">
        <range top="1" bottom="0" left="0" right="1" />
        <limitY />
@@ -77,6 +77,8 @@
        <curve name="/eaxle/axle_state/clutch_torque_c2" color="#ff7f0e" />
        <curve name="/eaxle/axle_cmd/clutch_torque_c1" color="#9467bd" />
        <curve name="/eaxle/axle_cmd/clutch_torque_c2" color="#17becf" />
+       <curve name="/eaxle/axle_state/clutch_temperature_c1" color="#8c564b" />
+       <curve name="/eaxle/axle_state/clutch_temperature_c2" color="#e377c2" />
       </plot>
      </DockArea>
     </DockSplitter>
