@@ -70,14 +70,16 @@ def test_no_file_cites_the_tracker_or_the_brief() -> None:
 
 
 def test_the_forms_a_citation_takes_are_caught() -> None:
+    # assembled from parts, so that this file holds no citation itself
+    issue, brief, shared = "Iss" + "ue", "DES" + "IGN", "/work/" + "shared"
     bad = [
-        '"""``eaxle can replay``: frames to a bus (Issue 7 §5)."""',
-        "# Scenario I (paper §5.1, DESIGN §6): split-μ escape",
-        "see issues 3 and 4",
-        "as issue #12 asked",
-        "(issue: the supervisor)",
-        "the keys of DESIGN.md, section 7",
-        "read /work/shared/EQUATIONS.md",
+        f'"""``eaxle can replay``: frames to a bus ({issue} 7 §5)."""',
+        f"# Scenario I (paper §5.1, {brief} §6): split-μ escape",
+        f"see {issue.lower()}s 3 and 4",
+        f"as {issue.lower()} #12 asked",
+        f"({issue.lower()}: the supervisor)",
+        f"the keys of {brief}.md, section 7",
+        f"read {shared}/EQUATIONS.md",
     ]
     good = [
         "the slip torque (eq. 46), §4.4 of the paper",

@@ -1,7 +1,7 @@
 """``ros2 run eaxle_bringup controller``: supervisor, allocator and bridge in one ROS 2 process.
 
 Kept small: signals are handled before the nodes are imported. The nodes and how they meet are
-:mod:`eaxle_runtime.ros_container`'s (``--nodes``, ``--clock``, ``--help``).
+:mod:`eaxle_runtime.ros_host.container`'s (``--nodes``, ``--clock``, ``--help``).
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ run, with the same run information in the bag's custom_data. :func:`prepare` wri
 (``eaxle graph --prepare DIR``, which ``closed_loop.launch.py`` calls), :func:`run` starts them.
 Two process layouts (:data:`LAYOUTS`): ``nodes``, every node its own process, and ``controller``,
 the supervisor, the allocator and the bridge in one ``ros2 run eaxle_bringup controller`` process
-(:mod:`eaxle_runtime.ros_container`), next to the plant.
+(:mod:`eaxle_runtime.ros_host.container`), next to the plant.
 
 The plant is the clock source. By default it steps in lockstep with the allocator's AxleCommand
 answers (``clock.lockstep``), as fast as they come, so the run follows the embedded run's schedule;

@@ -97,12 +97,12 @@ def run_container(
     targets: Mapping[str, str], default: Sequence[str], prog: str, argv: Sequence[str] | None = None
 ) -> int:
     """``ros2 run``: the node classes ``targets`` names (``name: module:Class``; ``--nodes``, default
-    ``default``) in one process (:mod:`eaxle_runtime.ros_container`)."""
+    ``default``) in one process (:mod:`eaxle_runtime.ros_host.container`)."""
     signals = Signals()
     signals.install()
     try:
-        from eaxle_runtime.ros_container import ContainerProcess
         from eaxle_runtime.ros_host import run
+        from eaxle_runtime.ros_host.container import ContainerProcess
 
         return run(lambda ctx, args: ContainerProcess(ctx, targets, default, prog, args), argv, signals, prog)
     except BaseException:

@@ -65,9 +65,9 @@ from eaxle_runtime.ros_host import (
     rclpy_declared,
     sim_time_override,
 )
+from eaxle_runtime.ros_host.spin import Spinner
 from eaxle_runtime.rosargs import parameter_arguments
 from eaxle_runtime.rosmain import Signals, load
-from eaxle_runtime.rosspin import Spinner
 from eaxle_runtime.schedule import NS
 
 CLOCKS = ("stamps", "ros")

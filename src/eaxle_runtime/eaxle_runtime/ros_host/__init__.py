@@ -56,9 +56,9 @@ from eaxle_runtime.clock_source import ClockSourceParams, lockstep_entry, subscr
 from eaxle_runtime.host import RELIABLE, HostBase, NodeClass, Publisher, Qos, package_file, resolve_parameters
 from eaxle_runtime.interface import CLOCK
 from eaxle_runtime.messages import Clock
+from eaxle_runtime.ros_host.spin import Spinner, spinner
 from eaxle_runtime.rosargs import parameter_arguments
 from eaxle_runtime.rosmain import EXIT_BAD_INPUT, Signals
-from eaxle_runtime.rosspin import Spinner, spinner
 from eaxle_runtime.schedule import NS, TimerQueue
 
 M = TypeVar("M")

@@ -13,7 +13,7 @@ rclpy would run it.
 
 The lean loop uses rclpy's own wait-set binding (``rclpy.impl.implementation_singleton``, what
 rclpy's executors use); where that binding differs, :func:`spinner` falls back to the
-``SingleThreadedExecutor`` for everything. Only the ``eaxle_runtime.ros_*`` modules import rclpy.
+``SingleThreadedExecutor`` for everything. Only the ``eaxle_runtime.ros_host`` package imports rclpy.
 """
 
 from __future__ import annotations
