@@ -100,9 +100,14 @@ def transfer_sign(r: Ratios, slip_speed: float) -> float:
     and T_c has that sign: for the Table 3 axle T_c1 > 0 needs Δω_c1 < 0, i.e. |ω_dL| > |ω_oR|,
     which holds while ω_wR/ω_wL < λ.
     """
+    return transfer_sign_of(r.k_d, slip_speed)
+
+
+def transfer_sign_of(k_d: float, slip_speed: float) -> float:
+    """:func:`transfer_sign` from the ratio k_d alone (plain arithmetic, for compiled callers)."""
     if slip_speed == 0.0:
         return 0.0
-    magnitude_slip = slip_speed if r.k_d > 0.0 else -slip_speed
+    magnitude_slip = slip_speed if k_d > 0.0 else -slip_speed
     return 1.0 if magnitude_slip > 0.0 else -1.0
 
 

@@ -139,7 +139,6 @@ class ControlStep:
             (0.5 * (last.t_sum + last.delta_tw), 0.5 * (last.t_sum - last.delta_tw)), dt,
         )  # fmt: skip
         w_left, w_right = omega_m_left, omega_m_right
-        limits = self.allocator.motor_limits(w_left, w_right)  # the step's envelope, for both uses below
         clock = self._clock
         start = clock() if clock is not None else 0.0
         if mode == _SAFE:
@@ -153,13 +152,13 @@ class ControlStep:
             launch = mode == _LOCK or abs(v_x) < self._yaw_speed
             drive = t_sum if launch else min(t_sum, tc.drive_limit(tv.delta_tw_request))
             a = self.allocator.allocate(
-                drive, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, limits, tc.limits, cap
+                drive, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, tc.limits, cap
             )
         solve = clock() - start if clock is not None else 0.0
         self.allocation = a
         self.lead_state, cc = self.commander.step(
             self.lead_state, mode, clutch, a.t_c1, a.t_c2, slip_c1, slip_c2, dt
         )
-        mode1, mode2a = self.allocator.feasible_delta_tw(t_sum, tv.delta_tw_request, w_left, w_right, limits)
+        mode1, mode2a = self.allocator.feasible_delta_tw(t_sum, tv.delta_tw_request, w_left, w_right)
         return StepResult(mode, a, cc, tv, tc, mode1, mode2a, solve)
 

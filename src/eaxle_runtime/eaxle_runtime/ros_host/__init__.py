@@ -17,7 +17,9 @@ Timers are not rclpy timers: the host fires them with the embedded graph's
   to the wall clock (``clock.rate``) and, with ``clock.lockstep``, waits until every
   ``clock.lockstep_topics`` topic has answered the step (a message stamped at least the step's
   time) — as fast as they answer (``rate`` 0, with ``lockstep_timeout``) or until the next step's
-  deadline in real time (then it steps with the inputs it holds and counts the miss). Before its
+  deadline in real time (then it steps with the inputs it holds and counts the miss); the first
+  step's answers are awaited up to ``clock.start_timeout`` and real time starts once they are in,
+  so discovery still under way between the processes costs no deadline. Before its
   first step it waits until ``/clock`` has its subscribers and its answers their publishers, then
   publishes a time just after its start (1 ns) and waits until its topics have their subscribers
   (``clock.subscribers``: per topic, ``ros2 bag record`` included, which on simulated time
@@ -364,21 +366,28 @@ class ClockSource:
             timer.callback()
         self.report()
 
+    def _deadline(self, t: int) -> float:
+        """The wall time (monotonic) of simulated time ``t`` in real time."""
+        return self._wall0 + (t - self._sim0) / NS / self.p.rate
+
     def _before_step(self, t: int) -> None:
         host = self.host
         p = self.p
-        deadline = self._wall0 + (t - self._sim0) / NS / p.rate if p.rate > 0 else 0.0  # the step's wall time
         if self.answers and self.steps:
             last = host.sim_now_ns
+            first = self.steps == 1  # the first step's answers close the loop: real time starts with them
             due = [topic for topic, period in self.periods.items() if period == 0 or last % period == 0]
-            if due and not self._spin_until(
-                lambda: all(self.answers[topic] >= last for topic in due),
-                deadline if p.rate > 0 else time.monotonic() + p.lockstep_timeout,
-            ):
+            if first:
+                wait = time.monotonic() + p.start_timeout
+            else:
+                wait = self._deadline(t) if p.rate > 0 else time.monotonic() + p.lockstep_timeout
+            if due and not self._spin_until(lambda: all(self.answers[topic] >= last for topic in due), wait):
                 for topic in due:
                     self.missed[topic] += self.answers[topic] < last
+            if first and p.rate > 0:
+                self._wall0 = time.monotonic() - (last - self._sim0) / NS / p.rate
         if p.rate > 0:
-            self._spin_until(lambda: False, deadline)
+            self._spin_until(lambda: False, self._deadline(t))
         host.sim_now_ns = t
         self.steps += 1
         self.clock_pub.publish(self._clock(clock=host.types.time(t)))

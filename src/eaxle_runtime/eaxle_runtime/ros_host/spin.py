@@ -3,13 +3,15 @@
 rclpy's ``SingleThreadedExecutor`` builds a new wait set, a timeout timer and a task (a coroutine)
 for every callback: on this project's machine ≈ 170 µs of CPU per message taken, so three 1 kHz
 inputs cost a core half its time. Where ``rclpy.experimental.EventsExecutor`` exists (rclpy from
-Jazzy's later releases on) it is used as it is. Elsewhere :class:`LeanSpinner` keeps one wait set
-for the process's nodes and, after each wait takes the ready subscriptions' messages in turns (one of
-each per round, until they are drained) and calls the callbacks directly: the same
-``take_message`` and callback rclpy's executors call, ≈ 5× less CPU, and one wait for a backlog.
-Everything else that becomes ready (services such as the parameter services, clients, timers,
-guard conditions, QoS events) is handed to a ``SingleThreadedExecutor`` of the same nodes, as
-rclpy would run it.
+Jazzy's later releases on) it is used as it is. Elsewhere :class:`LeanSpinner` waits on the process's
+subscriptions and guard conditions alone and, after each wait, takes the ready subscriptions'
+messages in turns (one of each per round, until they are drained) and calls the callbacks
+directly: the same ``take_message`` and callback rclpy's executors call, ≈ 5× less CPU, and one
+wait for a backlog. The rest (services such as the parameter services, clients, timers, QoS
+events: with three nodes in a process some sixty entities, whose waiting cost more than the step's
+messages) sits in a second wait set polled every ``POLL_PERIOD`` (and whenever a guard condition
+fires); what is ready there is handed to a ``SingleThreadedExecutor`` of the same nodes, as rclpy
+would run it, so a parameter service answers within ``POLL_PERIOD``.
 
 The lean loop uses rclpy's own wait-set binding (``rclpy.impl.implementation_singleton``, what
 rclpy's executors use); where that binding differs, :func:`spinner` falls back to the
@@ -18,6 +20,7 @@ rclpy's executors use); where that binding differs, :func:`spinner` falls back t
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from typing import Any, Protocol
 
@@ -30,6 +33,8 @@ NS = 1_000_000_000
 #: rounds over the ready subscriptions per wait (one message of each per round) before services,
 #: timers and the rest get their turn
 DRAIN_ROUNDS = 100
+#: s between polls of what the fallback runs (parameter services, QoS events): they answer within it
+POLL_PERIOD = 0.01
 
 
 class Spinner(Protocol):
@@ -55,7 +60,9 @@ class LeanSpinner:
         for node in self._nodes:
             self._fallback.add_node(node)
         self._key: tuple[int, ...] = ()
-        self._wait_set: Any = None
+        self._wait_set: Any = None  # subscriptions and guard conditions: what a step waits for
+        self._polled: Any = None  # the rest, polled every POLL_PERIOD
+        self._next_poll = 0.0
         self._subs: dict[int, Subscription] = {}
         self._order: list[Any] = []  # subscription handles, in creation order
         self._others: list[Any] = []  # (kind, handle) of what the fallback runs
@@ -79,17 +86,18 @@ class LeanSpinner:
         timers = [t.handle for n in nodes for t in n.timers]
         guards = [g for n in nodes for g in n.guards]
         self._waitables = [w for n in nodes for w in n.waitables]
-        events = sum(w.get_num_entities().num_events for w in self._waitables)
         extra = [w.get_num_entities() for w in self._waitables]
-        if self._wait_set is not None:
-            self._wait_set.destroy_when_not_in_use()
-        self._wait_set = self._rclpy.WaitSet(
-            len(subs) + sum(e.num_subscriptions for e in extra),
-            len(guards) + sum(e.num_guard_conditions for e in extra),
+        for ws in (self._wait_set, self._polled):
+            if ws is not None:
+                ws.destroy_when_not_in_use()
+        self._wait_set = self._rclpy.WaitSet(len(subs), len(guards), 0, 0, 0, 0, self._context.handle)
+        self._polled = self._rclpy.WaitSet(
+            sum(e.num_subscriptions for e in extra),
+            sum(e.num_guard_conditions for e in extra),
             len(timers) + sum(e.num_timers for e in extra),
             len(clients) + sum(e.num_clients for e in extra),
             len(services) + sum(e.num_services for e in extra),
-            events,
+            sum(e.num_events for e in extra),
             self._context.handle,
         )
         self._subs = {s.handle.pointer: s for s in subs}
@@ -106,20 +114,20 @@ class LeanSpinner:
         ws.clear_entities()
         for handle in self._order:
             ws.add_subscription(handle)
-        for kind, handle in self._others:
-            getattr(ws, f"add_{kind}")(handle)
         for guard in self._guards.values():
             ws.add_guard_condition(guard.handle)
-        for waitable in self._waitables:
-            waitable.add_to_wait_set(ws)
-        ws.wait(max(0, int(timeout_sec * NS)))
+        ws.wait(max(0, int(min(timeout_sec, POLL_PERIOD) * NS)))
         ready = [sub for pointer in ws.get_ready_entities("subscription") if (sub := self._subs.get(pointer))]
         rounds = 0
         while ready and rounds < DRAIN_ROUNDS:  # one message of each in turn: the topics of a step stay together
             ready = [sub for sub in ready if self._take(sub)]
             rounds += 1
-        if self._others_ready(ws):
-            self._fallback.spin_once(timeout_sec=0.0)
+        guard_ready = self._guards_ready(ws)
+        now = time.monotonic()
+        if guard_ready or now >= self._next_poll:
+            self._next_poll = now + POLL_PERIOD
+            if guard_ready or self._others_ready():
+                self._fallback.spin_once(timeout_sec=0.0)
 
     @staticmethod
     def _take(sub: Subscription) -> bool:
@@ -134,22 +142,34 @@ class LeanSpinner:
             sub.callback(*taken)
         return True
 
-    def _others_ready(self, ws: Any) -> bool:
-        """True when something the fallback runs is ready (a ready guard condition is re-armed for it)."""
+    def _guards_ready(self, ws: Any) -> bool:
+        """True when a guard condition fired (re-armed: the wait consumed it, the fallback's must see it)."""
         ready = False
         for pointer in ws.get_ready_entities("guard_condition"):
             guard = self._guards.get(pointer)
             if guard is not None:
-                guard.trigger()  # the wait consumed it; the fallback's wait must see it again
+                guard.trigger()
                 ready = True
+        return ready
+
+    def _others_ready(self) -> bool:
+        """Poll what the fallback runs (services, clients, timers, QoS events): True when something is ready."""
+        ws = self._polled
+        ws.clear_entities()
+        for kind, handle in self._others:
+            getattr(ws, f"add_{kind}")(handle)
+        for waitable in self._waitables:
+            waitable.add_to_wait_set(ws)
+        ws.wait(0)
         if any(ws.get_ready_entities(kind) for kind in ("service", "client", "timer")):
             return True
-        return ready or any(w.is_ready(ws) for w in self._waitables)
+        return any(w.is_ready(ws) for w in self._waitables)
 
     def shutdown(self) -> None:
-        if self._wait_set is not None:
-            self._wait_set.destroy_when_not_in_use()
-            self._wait_set = None
+        for ws in (self._wait_set, self._polled):
+            if ws is not None:
+                ws.destroy_when_not_in_use()
+        self._wait_set = self._polled = None
         self._fallback.shutdown()
 
 
