@@ -110,6 +110,10 @@ class LeanSpinner:
     def spin_once(self, timeout_sec: float) -> None:
         if self._entities() != self._key:
             self._rebuild()
+        if not self._order and not self._guards:  # nothing to take: wait on the rest
+            if self._others_ready(timeout_sec):
+                self._fallback.spin_once(timeout_sec=0.0)
+            return
         ws = self._wait_set
         ws.clear_entities()
         for handle in self._order:
@@ -152,15 +156,18 @@ class LeanSpinner:
                 ready = True
         return ready
 
-    def _others_ready(self) -> bool:
-        """Poll what the fallback runs (services, clients, timers, QoS events): True when something is ready."""
+    def _others_ready(self, timeout_sec: float = 0.0) -> bool:
+        """Wait up to ``timeout_sec`` for what the fallback runs (services, clients, timers, QoS events): True when ready."""
+        if not self._others and not self._waitables:
+            time.sleep(timeout_sec)
+            return False
         ws = self._polled
         ws.clear_entities()
         for kind, handle in self._others:
             getattr(ws, f"add_{kind}")(handle)
         for waitable in self._waitables:
             waitable.add_to_wait_set(ws)
-        ws.wait(0)
+        ws.wait(max(0, int(timeout_sec * NS)))
         if any(ws.get_ready_entities(kind) for kind in ("service", "client", "timer")):
             return True
         return any(w.is_ready(ws) for w in self._waitables)
