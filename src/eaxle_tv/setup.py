@@ -16,7 +16,7 @@ setup(
         (f"share/{package_name}/config", glob(f"{package_name}/config/*.yaml")),
     ],
     python_requires=">=3.10",
-    install_requires=["eaxle_params", "eaxle_model", "eaxle_plant", "eaxle_runtime", "numpy>=1.26"],
+    install_requires=["eaxle_params", "eaxle_model", "eaxle_plant", "eaxle_runtime", "numpy>=1.26", "numba>=0.59"],
     zip_safe=True,
     maintainer="eaxle maintainers",
     maintainer_email="maintainers@users.noreply.eaxle.example",

@@ -275,11 +275,11 @@ def allocate(
     """One allocation (:meth:`eaxle_tv.allocation.Allocator.allocate`, which states its arguments)."""
     s_req = t_sum if math.isfinite(t_sum) else 0.0
     d_req = delta_tw if math.isfinite(delta_tw) else 0.0
-    if mode == _SAFE or mode == _MODE_3:
+    if mode in (_SAFE, _MODE_3):
         return finish(p, 0.0, 0.0, 0.0, False, s_req, d_req)
     lim_l, lim_r = motor_limits(p, omega_m_left, omega_m_right)
     i_w, k1, k2 = p[I_W], p[K1], p[K2]
-    coupled = (mode == _MODE_2A or mode == _MODE_2B) and (clutch == _C1 or clutch == _C2)
+    coupled = mode in (_MODE_2A, _MODE_2B) and clutch in (_C1, _C2)
     mirrored = coupled and clutch == _C2
     if mirrored:
         a, b, w_drv, w_oth, d_frame = i_w * lim_r, i_w * lim_l, traction_right, traction_left, -d_req

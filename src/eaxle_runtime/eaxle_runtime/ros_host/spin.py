@@ -157,7 +157,10 @@ class LeanSpinner:
         return ready
 
     def _others_ready(self, timeout_sec: float = 0.0) -> bool:
-        """Wait up to ``timeout_sec`` for what the fallback runs (services, clients, timers, QoS events): True when ready."""
+        """Wait up to ``timeout_sec`` for what the fallback runs (services, clients, timers, QoS events).
+
+        True when something is ready.
+        """
         if not self._others and not self._waitables:
             time.sleep(timeout_sec)
             return False
