@@ -27,13 +27,13 @@ def test_rosidl_hashes_equal_ours(ros_ws: Path) -> None:
         assert theirs[name] == types.hash(name), name
 
 
-def run_pair(tmp_path: Path) -> tuple[list[int], list[int], list[tuple[str, int]]]:
-    """Tick (clock source, lockstep on /answer) and Answer in two processes, recorded by ros2 bag."""
+def run_pair(tmp_path: Path, rate: float = 0.0) -> tuple[list[int], list[int], list[tuple[str, int]]]:
+    """Tick (clock source, lockstep on /answer, ``rate`` × real time) and Answer in two processes, recorded by ros2 bag."""
     bag = tmp_path / "bag"
     params = tmp_path / "clock.yaml"
     params.write_text(
         "tick:\n  ros__parameters:\n    clock:\n"
-        "      rate: 0.0\n      lockstep: true\n"
+        f"      rate: {rate}\n      lockstep: true\n"
         '      lockstep_topics: ["/answer=std_msgs/msg/Header"]\n'
         "      wait_for_subscribers: 2\n"
     )
@@ -72,6 +72,19 @@ def test_clock_source_steps_in_lockstep(ros_ws: Path, tmp_path: Path) -> None:
     assert answers == ticks  # every step answered
     for k in range(1, 200):  # the clock source never ran ahead of an answer
         assert order.index(("/answer", k * 1_000_000)) < order.index(("/tick", (k + 1) * 1_000_000))
+
+
+def test_real_time_starts_once_the_first_step_is_answered(ros_ws: Path, tmp_path: Path) -> None:
+    """In real time the first step's answer is awaited (the loop's handshake), later ones only until their deadline.
+
+    The answerer takes 2 ms a step against 1 ms steps: every later step's deadline passes before its
+    answer, yet the first answer comes before the second step.
+    """
+    ticks, answers, order = run_pair(tmp_path, rate=1.0)
+    assert ticks == [k * 1_000_000 for k in range(1, 201)]
+    assert order.index(("/answer", 1_000_000)) < order.index(("/tick", 2_000_000))
+    late = [k for k in answers[1:-1] if order.index(("/answer", k)) > order.index(("/tick", k + 1_000_000))]
+    assert late, "no step went ahead of its answer: the deadline policy did not act"
 
 
 def test_parameters_have_descriptors_and_ranges(ros_ws: Path) -> None:
