@@ -28,7 +28,7 @@ def test_rosidl_hashes_equal_ours(ros_ws: Path) -> None:
 
 
 def run_pair(tmp_path: Path, rate: float = 0.0) -> tuple[list[int], list[int], list[tuple[str, int]]]:
-    """Tick (clock source, lockstep on /answer, ``rate`` × real time) and Answer in two processes, recorded by ros2 bag."""
+    """Tick (clock source, lockstep on /answer, ``rate`` × real time) and Answer in two processes, recorded."""
     bag = tmp_path / "bag"
     params = tmp_path / "clock.yaml"
     params.write_text(
