@@ -1,6 +1,6 @@
 # Robustness of the high-adhesion step steer (Scenario II, paper §5.2) around the paper's 80 km/h,
 # δ_f = 5° operating point: Mode 1 against Mode 2A with C1 over the yaw reference's aggressiveness
-# (the adhesion margin η of r_ref ≤ η·μ(g + aero)/v_x) and the grade that sets α = T_Σ/T_Σ,max, with a
+# (the adhesion margin η of r_ref ≤ η·a_y,max/v_x, a_y,max the friction circle) and the grade that sets α = T_Σ/T_Σ,max, with a
 # Latin-hypercube sample over speed, steer angle, motor power limit and the TV controller's gain at
 # each grid point. 4 × 4 grid × 3 samples × 2 modes = 96 points of 28 s simulated time
 # (≈ 10–15 s of one core each: a job for a cluster, or an hour on two cores).
@@ -12,8 +12,8 @@ scenarios: scenario2_80kmh_5deg
 modes: ["1", "2A"]
 clutch: C1
 grid:
-  allocator.reference.adhesion_margin: [0.70, 0.74, 0.78, 0.82]   # 1, η (0.78: the shipped tuning)
-  sim.scenario.grade: [0.26, 0.30, 0.34, 0.38]                    # rad uphill (0.34: α ≈ 0.8 in Mode 1)
+  allocator.reference.adhesion_margin: [0.77, 0.81, 0.85, 0.89]   # 1, η (0.85: the shipped tuning)
+  sim.scenario.grade: {values: [0.26, 0.30, 0.34, 0.38], with: [allocator.reference.road_grade]}  # rad uphill (0.34: α ≈ 0.85 in Mode 1); the reference knows the road
 sample:
   method: lhs
   count: 3

@@ -106,6 +106,11 @@ class WindowMetrics:
     t_sum_shaft_mean: float  # N·m, of the half-shaft torques
     alpha_mean: float  # 1 (eq. 56)
     alpha_min: float  # 1
+    yaw_rate_error_peak_to_peak_deg_s: float  # max − min of r_ref − r in the window (a limit cycle shows here)
+    yaw_rate_mean_deg_s: float  # |mean r|, the yaw rate the run sustained
+    lateral_acceleration_mean: float  # |mean a_y|, m/s²
+    delta_tw_capacity_mode1: float  # mean feasible |ΔT_w| of Mode 1 at the run's T_Σ* (eq. 23), N·m
+    delta_tw_capacity_mode2a: float  # of Mode 2A at the run's T_Σ* and clutch slip (eq. 30), N·m
     delta_tw_gain: float | None = None  # |mean ΔT_w| / the baseline's
     baseline: str | None = None  # label of the baseline run
 
@@ -241,6 +246,8 @@ def window_metrics(run: Run) -> WindowMetrics:
     m_tv = _window_or_all(tv.t, window, TvSignals.TOPIC)
     m_ax = _window_or_all(axle.t, window, AxleSignals.TOPIC)
     err = np.degrees(tv.yaw_rate_error[m_tv])
+    vehicle = run.require(run.vehicle, VehicleSignals)
+    m_v = _window_or_all(vehicle.t, window, VehicleSignals.TOPIC)
     t_sum, dtw = axle.sum_difference()
     t_sum_s, dtw_s = axle.sum_difference_shaft()
     alpha = axle.alpha(run.info.axle.ratios.i_w)[m_ax]
@@ -261,6 +268,11 @@ def window_metrics(run: Run) -> WindowMetrics:
         t_sum_shaft_mean=float(np.mean(t_sum_s[m_ax])),
         alpha_mean=float(np.nanmean(alpha)) if np.any(np.isfinite(alpha)) else math.nan,
         alpha_min=float(np.nanmin(alpha)) if np.any(np.isfinite(alpha)) else math.nan,
+        yaw_rate_error_peak_to_peak_deg_s=float(np.ptp(err)),
+        yaw_rate_mean_deg_s=abs(float(np.degrees(np.mean(vehicle.yaw_rate[m_v])))),
+        lateral_acceleration_mean=abs(float(np.mean(vehicle.ay[m_v]))),
+        delta_tw_capacity_mode1=float(np.mean(tv.delta_tw_max_mode1[m_tv])),
+        delta_tw_capacity_mode2a=float(np.mean(tv.delta_tw_max_mode2a[m_tv])),
     )
 
 

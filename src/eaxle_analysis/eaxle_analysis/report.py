@@ -111,6 +111,15 @@ WINDOW_ROWS: tuple[tuple[str, Getter], ...] = (
     ("mean α = T_Σ/T_Σ,max", lambda m: num(m.window.alpha_mean if m.window else None, 3)),
     ("min α in the window", lambda m: num(m.window.alpha_min if m.window else None, 3)),
     ("ΔT_w gain", _gain),
+    ("peak-to-peak yaw-rate error (deg/s)",
+     lambda m: num(m.window.yaw_rate_error_peak_to_peak_deg_s if m.window else None, 3)),
+    ("sustained yaw rate |r| (deg/s)", lambda m: num(m.window.yaw_rate_mean_deg_s if m.window else None)),
+    ("sustained lateral acceleration |a_y| (m/s²)",
+     lambda m: num(m.window.lateral_acceleration_mean if m.window else None)),
+    ("ΔT_w capacity Mode 1 at the run's T_Σ*, eq. 23 (N·m)",
+     lambda m: num(m.window.delta_tw_capacity_mode1 if m.window else None, 1)),
+    ("ΔT_w capacity Mode 2A at the run's T_Σ*, eq. 30 (N·m)",
+     lambda m: num(m.window.delta_tw_capacity_mode2a if m.window else None, 1)),
 )  # fmt: skip
 
 COMMON_ROWS: tuple[tuple[str, Getter], ...] = (

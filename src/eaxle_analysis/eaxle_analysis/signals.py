@@ -113,6 +113,7 @@ class VehicleSignals(TopicSignals):
     TOPIC: ClassVar[str] = VEHICLE_STATE.name
     vx: F
     yaw_rate: F
+    ay: F
     steer_angle: F
     fx_rl: F
     fx_rr: F
@@ -128,6 +129,8 @@ class TvSignals(TopicSignals):
     yaw_rate_ref: F
     yaw_rate_error: F
     delta_tw_request: F
+    delta_tw_max_mode1: F
+    delta_tw_max_mode2a: F
     t_sum: F
 
 

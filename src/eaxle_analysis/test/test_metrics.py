@@ -123,7 +123,7 @@ def test_envelope_violations_and_over_capacity_are_counted(tmp_path: Path) -> No
 def test_high_mu_side_follows_the_tires() -> None:
     t = np.linspace(0.0, 1.0, 5)
     z = np.zeros(5)
-    veh = VehicleSignals(t=t, vx=z, yaw_rate=z, steer_angle=z, fx_rl=z, fx_rr=z, mu_rl=z + 0.1, mu_rr=z + 3.0)
+    veh = VehicleSignals(t=t, vx=z, yaw_rate=z, ay=z, steer_angle=z, fx_rl=z, fx_rr=z, mu_rl=z + 0.1, mu_rr=z + 3.0)
     assert high_mu_side(veh) == "right"
     with pytest.raises(MetricError, match="not a split-μ run"):
         high_mu_side(dataclasses.replace(veh, mu_rl=z + 3.0))

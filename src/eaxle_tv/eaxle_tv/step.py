@@ -132,7 +132,9 @@ class ControlStep:
         mode = self.mode if now_ns - self.mode_ns <= self._timeout_ns else _SAFE
         clutch = self.clutch
         realized = self.allocation.delta_tw if mode != _SAFE else math.nan
-        self.tv_state, tv = self.controller.step(self.tv_state, steer, v_x, yaw_rate, dt, realized)
+        self.tv_state, tv = self.controller.step(
+            self.tv_state, steer, v_x, yaw_rate, dt, realized, self.allocation.t_sum
+        )
         last = self.allocation
         self.traction_state, tc = self.traction.step(
             self.traction_state, v_x, a_x, yaw_rate, (wheel_left, wheel_right), (shaft_left, shaft_right),

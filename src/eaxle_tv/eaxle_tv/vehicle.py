@@ -10,6 +10,7 @@ r/δ = v/(L + K_us v²).
 from __future__ import annotations
 
 import functools
+import math
 
 from eaxle_model.statics import rear_yaw_moment
 from eaxle_params.schema import ParameterError, schema, spec
@@ -62,9 +63,20 @@ class VehicleModel:
         """Steady-state yaw rate of the bicycle model, r = v_x δ/(L + K_us v_x²), rad/s."""
         return v_x * steer / (self.wheelbase + self.understeer_gradient * v_x * v_x)
 
-    def max_lateral_acceleration(self, mu: float, v_x: float) -> float:
-        """μ·(g + C_L A ρ v²/(2m)): the adhesion limit with the aerodynamic load, m/s²."""
-        return mu * (G + self.lift_area * self.air_density * v_x * v_x / (2.0 * self.mass))
+    def normal_acceleration(self, v_x: float, grade: float = 0.0) -> float:
+        """g_n = g·cos θ + C_L A ρ v²/(2m): the car's normal load per unit mass on the grade θ, m/s²."""
+        return G * math.cos(grade) + self.lift_area * self.air_density * v_x * v_x / (2.0 * self.mass)
+
+    def max_lateral_acceleration(self, mu: float, v_x: float, grade: float = 0.0, drive: float = 0.0) -> float:
+        """The friction circle of the whole car, √((μ g_n)² − a_d²), m/s² (0 when the drive uses it all).
+
+        g_n is :meth:`normal_acceleration` and a_d = F_x/m the longitudinal tire force per unit mass the
+        drive uses. Each tire's force is at most μ times its normal load, so the force sum of the four
+        satisfies |(ΣF_x, ΣF_y)| ≤ μ ΣF_z = μ m g_n however the loads are distributed and whatever yaw
+        moment the axle adds: a bound no mode can exceed in steady cornering.
+        """
+        total = mu * self.normal_acceleration(v_x, grade)
+        return math.sqrt(max(total * total - drive * drive, 0.0))
 
     @property
     def delta_tw_per_yaw_moment(self) -> float:

@@ -2,8 +2,12 @@
 
 Reference: the linear 2DOF model's steady-state yaw rate v_x δ/(L + K_us v_x²)
 (:meth:`eaxle_tv.vehicle.VehicleModel.steady_yaw_rate`), through a first-order lag τ_r, then
-saturated at η·a_y,max/v_x with a_y,max = μ(g + C_L A ρ v_x²/(2m)) so that it stays achievable
-(a 5° road-wheel step at 80 km/h would ask a neutral car for ≈1.27 rad/s, ≈2.9 g).
+saturated at η·a_y,max/v_x so that it stays achievable (a 5° road-wheel step at 80 km/h would ask a
+neutral car for ≈1.27 rad/s, ≈2.9 g). a_y,max is the grip the car has
+(:meth:`eaxle_tv.vehicle.VehicleModel.max_lateral_acceleration`): the friction circle of the
+whole car, √((μ g_n)² − a_d²), with the normal load g_n = g·cos θ + C_L A ρ v_x²/(2m) on the road
+grade θ the controller is given and the drive's share a_d = T_Σ/(R_w m) of it, T_Σ the wheel torque
+the allocation realized, low-passed with ``drive_time``.
 
 Controller: a PI on the yaw-rate error gives a rear yaw moment M_z; ΔT_w* follows from the
 convention of eq. 55 (:func:`eaxle_model.statics.rear_yaw_moment`: a positive M_z, a left turn,
@@ -36,6 +40,8 @@ class ReferenceParams:
         "1", "η, fraction of the adhesion limit μ(g + aero)/v_x the reference may ask", 0.1, 1.0
     )
     road_mu: float = spec("1", "μ the reference assumes (the paper's high-adhesion road: 1.6)", 0.05, 3.0)
+    road_grade: float = spec("rad", "θ, the road grade the normal load assumes (g·cos θ), positive uphill", -0.6, 0.6)
+    drive_time: float = spec("s", "low-pass time constant of the drive force a_d in the friction circle", 0.0, 10.0)
 
 
 @schema
@@ -55,6 +61,7 @@ class TvState(NamedTuple):
     yaw_rate_lagged: float = 0.0  # reference after the lag, before saturation, rad/s
     integral: float = 0.0  # integrator, N·m of rear yaw moment
     delta_tw: float = 0.0  # last request, N·m
+    drive: float = 0.0  # a_d, the drive's longitudinal tire force per unit mass, low-passed, m/s²
 
 
 class TvOutput(NamedTuple):
@@ -76,37 +83,49 @@ class YawController:
         self._gain = vehicle.delta_tw_per_yaw_moment  # ΔT_w per N·m of yaw moment (< 0)
         self._integral_max = control.delta_tw_limit / abs(self._gain)
         self._tolerance = 1e-6 * max(control.delta_tw_limit, 1.0)  # N·m: "the allocation fell short"
+        self._per_torque = 1.0 / (vehicle.wheel_radius * vehicle.mass)  # a_d per N·m of T_Σ
 
-    def yaw_rate_limit(self, v_x: float) -> float:
-        """η·μ(g + aero)/v_x, the largest |r_ref| (infinite at standstill)."""
+    def yaw_rate_limit(self, v_x: float, drive: float = 0.0) -> float:
+        """η·a_y,max/v_x with the drive using ``drive`` m/s² of the friction, the largest |r_ref| (∞ at rest)."""
         if v_x <= 0.0:
             return math.inf
         p = self.reference
-        return p.adhesion_margin * self.vehicle.max_lateral_acceleration(p.road_mu, v_x) / v_x
+        return p.adhesion_margin * self.vehicle.max_lateral_acceleration(p.road_mu, v_x, p.road_grade, drive) / v_x
 
     def step(
-        self, state: TvState, steer: float, v_x: float, yaw_rate: float, dt: float, realized: float = math.nan
+        self,
+        state: TvState,
+        steer: float,
+        v_x: float,
+        yaw_rate: float,
+        dt: float,
+        realized: float = math.nan,
+        drive_torque: float = 0.0,
     ) -> tuple[TvState, TvOutput]:
         """Advance by ``dt`` with the road-wheel angle δ_f, speed v_x and measured yaw rate (REP 103).
 
-        ``realized`` is the ΔT_w the allocation delivered for the last request (NaN: unknown).
+        ``realized`` is the ΔT_w the allocation delivered for the last request (NaN: unknown), and
+        ``drive_torque`` its T_Σ (N·m), the drive's use of the friction circle.
         """
         if not (math.isfinite(steer) and math.isfinite(v_x) and math.isfinite(yaw_rate) and dt > 0.0):
             r_ref = state.yaw_rate_lagged
             return state, TvOutput(r_ref, r_ref, 0.0, state.delta_tw)
         p = self.control
         v = max(v_x, 0.0)
-        tau = self.reference.time_constant
-        alpha = 1.0 - math.exp(-dt / tau) if tau > 0.0 else 1.0
+        ref = self.reference
+        alpha = 1.0 - math.exp(-dt / ref.time_constant) if ref.time_constant > 0.0 else 1.0
         r_lag = state.yaw_rate_lagged + alpha * (self.vehicle.steady_yaw_rate(v, steer) - state.yaw_rate_lagged)
-        cap = self.yaw_rate_limit(v)
+        a_d = abs(drive_torque) * self._per_torque if math.isfinite(drive_torque) else state.drive
+        beta = 1.0 - math.exp(-dt / ref.drive_time) if ref.drive_time > 0.0 else 1.0
+        drive = state.drive + beta * (a_d - state.drive)
+        cap = self.yaw_rate_limit(v, drive)
         r_ref = clip(r_lag, -cap, cap)
         error = r_ref - yaw_rate
         step_max = p.delta_tw_rate * dt
         previous = state.delta_tw
         if v < p.min_speed:
             out = clip(0.0, previous - step_max, previous + step_max)
-            return TvState(r_lag, 0.0, out), TvOutput(r_ref, r_lag, error, out)
+            return TvState(r_lag, 0.0, out, drive), TvOutput(r_ref, r_lag, error, out)
         gain = self._gain
         proportional = p.kp * error
         integral = state.integral + p.ki * error * dt
@@ -120,7 +139,7 @@ class YawController:
             integral = state.integral  # a limit or the allocation holds the output: do not wind further
             raw = (proportional + integral) * gain
             out = self._limit(raw, previous, step_max)
-        return TvState(r_lag, integral, out), TvOutput(r_ref, r_lag, error, out)
+        return TvState(r_lag, integral, out, drive), TvOutput(r_ref, r_lag, error, out)
 
     def _limit(self, raw: float, previous: float, step_max: float) -> float:
         limit = self.control.delta_tw_limit

@@ -27,7 +27,7 @@ CAR = VehicleModel(
     lift_area=3.0,
     air_density=1.2,
 )
-REF = ReferenceParams(time_constant=0.15, adhesion_margin=0.85, road_mu=1.6)
+REF = ReferenceParams(time_constant=0.15, adhesion_margin=0.85, road_mu=1.6, road_grade=0.0, drive_time=0.5)
 PI = YawControlParams(kp=2000.0, ki=10000.0, delta_tw_limit=400.0, delta_tw_rate=4000.0, min_speed=3.0)
 DT = 1e-3
 
@@ -72,6 +72,38 @@ def test_neutral_steer_asks_beyond_adhesion() -> None:
         state, out = controller.step(state, steer, v, 0.0, DT)
     assert out.yaw_rate_ref == pytest.approx(controller.yaw_rate_limit(v))
     assert out.yaw_rate_ref * v <= 0.85 * CAR.max_lateral_acceleration(1.6, v) * (1 + 1e-12)
+
+
+@given(st.floats(0.5, 3.0), st.floats(0.0, 45.0), st.floats(-0.5, 0.5), st.floats(0.0, 40.0))
+def test_adhesion_limit_is_the_cars_friction_circle(mu: float, v: float, grade: float, drive: float) -> None:
+    """a_y,max² + a_d² = (μ g_n)², g_n = g·cos θ + aero/m: what the drive uses is not there laterally."""
+    g_n = G * math.cos(grade) + CAR.lift_area * CAR.air_density * v * v / (2.0 * CAR.mass)
+    assert CAR.normal_acceleration(v, grade) == pytest.approx(g_n, rel=1e-12)
+    lateral = CAR.max_lateral_acceleration(mu, v, grade, drive)
+    if drive >= mu * g_n:
+        assert lateral == 0.0
+    else:
+        assert lateral**2 + drive**2 == pytest.approx((mu * g_n) ** 2, rel=1e-9)
+    assert lateral <= CAR.max_lateral_acceleration(mu, v, 0.0, 0.0) * (1 + 1e-12)  # a grade and a drive only take
+
+
+def test_reference_limit_follows_the_realized_drive_torque() -> None:
+    """The cap uses T_Σ/(R_w m) of the allocation, low-passed with drive_time, and the road's cos θ."""
+    ref = dataclasses.replace(REF, road_grade=0.34)
+    controller = YawController(CAR, ref, PI)
+    v, t_sum = 80.0 / 3.6, 420.0
+    state = TvState()
+    for _ in range(round(0.5 / DT)):  # one time constant: 1 − 1/e of the way
+        state, _ = controller.step(state, 0.05, v, 0.0, DT, drive_torque=t_sum)
+    a_d = t_sum / (CAR.wheel_radius * CAR.mass)
+    assert state.drive == pytest.approx(a_d * (1.0 - math.exp(-1.0)), rel=1e-3)
+    for _ in range(round(5.0 / DT)):
+        state, out = controller.step(state, 0.5, v, 0.0, DT, drive_torque=t_sum)
+    cap = 0.85 * CAR.max_lateral_acceleration(1.6, v, 0.34, a_d) / v
+    assert out.yaw_rate_ref == pytest.approx(cap, rel=1e-4)
+    assert cap < controller.yaw_rate_limit(v) * 0.95  # flat, no drive: ≥ 5 % more
+    _, out = controller.step(state, 0.5, v, 0.0, DT, drive_torque=math.nan)  # unknown: keep the estimate
+    assert out.yaw_rate_ref == pytest.approx(cap, rel=1e-4)
 
 
 def test_oversteering_model_is_refused() -> None:

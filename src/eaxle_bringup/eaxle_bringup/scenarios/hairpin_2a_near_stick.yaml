@@ -42,3 +42,7 @@ sim:
       eval_start: 5.0          # s, in the hairpin
       eval_end: 9.0            # s
       time_offset: 0.0         # s
+allocator:
+  ros__parameters:
+    reference:
+      road_grade: 0.52          # rad, the grade above: the reference's normal load m·g·cos θ

@@ -44,3 +44,7 @@ sim:
       eval_start: 24.0         # s, τ = 14 s
       eval_end: 28.0           # s, τ = 18 s
       time_offset: 10.0        # s, reports show τ = t − 10 s (paper)
+allocator:
+  ros__parameters:
+    reference:
+      road_grade: 0.36          # rad, the grade above: the reference's normal load m·g·cos θ

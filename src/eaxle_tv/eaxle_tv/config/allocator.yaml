@@ -20,10 +20,12 @@ allocator:
       air_density: 1.225          # kg/m³ (sim.yaml vehicle.air_density)
     reference:
       time_constant: 0.1          # s, first-order lag τ_r: about the car's own yaw response time
-      adhesion_margin: 0.78       # 1, η: |r_ref| ≤ 0.78·μ(g + aero)/v_x. Tuned in closed loop with the plant
-                                  #   (README): it puts Scenario II's reference between what Mode 1 and
-                                  #   Mode 2A can reach (Rajamani's textbook value is 0.85)
+      adhesion_margin: 0.85       # 1, η: |r_ref| ≤ 0.85·a_y,max/v_x, a_y,max the whole car's friction circle
+                                  #   √((μ g_n)² − a_d²). At 80, 70, 60 km/h Mode 1 sustains 0.79, 0.83, 0.84
+                                  #   of it and Mode 2A 0.855 at 80 km/h, more below (README: Yaw-rate reference)
       road_mu: 1.6                # 1, the paper's high-adhesion road (Table 4)
+      road_grade: 0.0             # rad, θ of the normal load m·g·cos θ: the scenario's road (its file sets it)
+      drive_time: 0.5             # s, low-pass of the drive's friction use a_d = T_Σ/(R_w m)
     yaw_control:
       kp: 1000.0                  # N·m/(rad/s) of rear yaw moment: ≥ 50° phase margin with the 2A clutch's
       ki: 5000.0                  # N·m/rad      40 ms actuator, tires down to 10 % of their stiffness (README);
