@@ -40,13 +40,20 @@ def test_scenario_1_split_mu_escape(runs: Runs) -> None:
     inside_the_limits(m2b)
 
 
-@pytest.mark.parametrize("scenario", SCENARIO_II)
-def test_scenario_2_step_steer(runs: Runs, scenario: str) -> None:
-    """Mode 2A (C1, a left turn) realizes a larger ΔT_w at α > 0.75, inside the limits."""
+@pytest.mark.parametrize(("scenario", "gain"), zip(SCENARIO_II, (1.3, 1.05, 1.05), strict=True))
+def test_scenario_2_step_steer(runs: Runs, scenario: str, gain: float) -> None:
+    """Mode 2A (C1, a left turn) realizes a larger ΔT_w at α > 0.75, inside the limits.
+
+    The ΔT_w gain of a tracking run is what following the reference takes beyond Mode 1's limit
+    (paper: 1.41 at 80 km/h, 1.83 at 70): with a reference within 2A's reach it is 1.7 at 80 km/h and
+    1.25, 1.08 at 70 and 60, where Mode 1 falls short by less. The axle's own figure, the 2A/Mode 1
+    ΔT_w capacity at the operating point (eq. 30 over eq. 23), exceeds 1.3 in every case.
+    """
     m1, m2a = runs.pair_metrics(scenario, "2A", "C1")
     w1, w2 = m1.window, m2a.window
     assert w1 is not None and w2 is not None
-    assert w2.delta_tw_gain is not None and w2.delta_tw_gain > 1.3  # paper: 1.41, 1.83
+    assert w2.delta_tw_gain is not None and w2.delta_tw_gain > gain
+    assert w2.delta_tw_capacity_mode2a > 1.3 * w2.delta_tw_capacity_mode1
     assert w2.delta_tw_mean < 0.0  # a left turn: more torque on the right wheel (eq. 55)
     assert w1.yaw_rate_error_mean_abs_deg_s > w2.yaw_rate_error_mean_abs_deg_s
     assert w1.alpha_min > 0.75 and w2.alpha_min > 0.75  # paper Table 4 / eq. 56
@@ -54,31 +61,52 @@ def test_scenario_2_step_steer(runs: Runs, scenario: str) -> None:
     inside_the_limits(m2a)
 
 
-#: Where the yaw-rate reference asks more than Mode 2A can sustain. With the normal loads carrying
-#: the roll moment exactly (a lifted inner front wheel hands its share of the transfer to the rear),
-#: the inner rear tire runs at 99-100 % of its friction in the window and 2A holds 41.2 deg/s at
-#: 80 km/h against the reference's 42.18: the error left is that offset (1.05 deg/s, 3.6× below
-#: Mode 1's). At 60 km/h traction control, which takes drive torque off the slipping inner wheel
-#: instead of shifting it onto the outer one, leaves 2A 0.29 deg/s (8.4×). The reference must
-#: respect the grip the car has (the root README's Scenario II notes).
-REFERENCE_ABOVE_2A = pytest.mark.xfail(
-    strict=True, reason="the yaw-rate reference exceeds what 2A sustains with exact roll balance"
-)
-
-
-@pytest.mark.parametrize(
-    "scenario",
-    [
-        pytest.param(SCENARIO_II[0], marks=REFERENCE_ABOVE_2A),
-        SCENARIO_II[1],
-        SCENARIO_II[2],
-    ],
-)
+@pytest.mark.parametrize("scenario", SCENARIO_II)
 def test_scenario_2_tracks_5x_better_in_2a(runs: Runs, scenario: str) -> None:
     """Mode 2A tracks the yaw-rate reference ≥ 5× better than Mode 1 (paper: 2.93 → 0.08, 6.75 → 0.20 deg/s)."""
     m1, m2a = runs.pair_metrics(scenario, "2A", "C1")
     assert m1.window is not None and m2a.window is not None
     assert m1.window.yaw_rate_error_mean_abs_deg_s >= 5.0 * m2a.window.yaw_rate_error_mean_abs_deg_s
+
+
+@pytest.mark.parametrize("scenario", SCENARIO_II)
+@pytest.mark.parametrize("mode", ["1", "2A"])
+def test_scenario_2_holds_the_yaw_rate_without_a_limit_cycle(runs: Runs, scenario: str, mode: str) -> None:
+    """In the window the yaw-rate error stays within 0.1 deg/s peak to peak: no sustained oscillation."""
+    w = runs.metrics(scenario, mode, "C1" if mode == "2A" else None).window
+    assert w is not None
+    assert w.yaw_rate_error_peak_to_peak_deg_s < 0.1, w
+
+
+def test_reference_at_80_kmh_is_within_2a_reach_for_eta_within_0_01(runs: Runs) -> None:
+    """η ± 0.01 around the shipped 0.85: Mode 2A still ≥ 5× better than Mode 1 at 80 km/h, 5°."""
+    for eta in (0.84, 0.86):
+        over = {"allocator.reference.adhesion_margin": eta}
+        m1 = runs.metrics(SCENARIO_II[0], "1", **over).window
+        m2a = runs.metrics(SCENARIO_II[0], "2A", "C1", **over).window
+        assert m1 is not None and m2a is not None
+        assert m1.yaw_rate_error_mean_abs_deg_s >= 5.0 * m2a.yaw_rate_error_mean_abs_deg_s, (eta, m1, m2a)
+
+
+def test_capability_at_80_kmh_does_not_depend_on_the_reference(runs: Runs) -> None:
+    """At its ΔT_w capacity a mode sustains the same yaw rate whatever the reference asks: 2A more than Mode 1.
+
+    The shipped Mode 1 run is at its eq. 23 capacity all window; a run asking the whole friction
+    circle (η = 1) sustains the same yaw rate. In Mode 2A that run holds its eq. 30 capacity all
+    window without a limit cycle and sustains ≥ 5 % more yaw rate and lateral acceleration than Mode 1.
+    """
+    greedy = {"allocator.reference.adhesion_margin": 1.0}
+    shipped = runs.metrics(SCENARIO_II[0], "1").window
+    mode1 = runs.metrics(SCENARIO_II[0], "1", **greedy).window
+    mode2a = runs.metrics(SCENARIO_II[0], "2A", "C1", **greedy).window
+    assert shipped is not None and mode1 is not None and mode2a is not None
+    assert shipped.saturated_share > 0.99 and mode1.saturated_share > 0.99 and mode2a.saturated_share > 0.99
+    assert mode1.yaw_rate_mean_deg_s == pytest.approx(shipped.yaw_rate_mean_deg_s, rel=0.005)
+    assert mode1.lateral_acceleration_mean == pytest.approx(shipped.lateral_acceleration_mean, rel=0.005)
+    assert mode2a.yaw_rate_mean_deg_s > 1.05 * mode1.yaw_rate_mean_deg_s
+    assert mode2a.lateral_acceleration_mean > 1.05 * mode1.lateral_acceleration_mean
+    assert mode2a.yaw_rate_error_peak_to_peak_deg_s < 0.1  # saturated, and still no limit cycle
+    assert mode2a.delta_tw_mean_abs > 1.5 * mode1.delta_tw_mean_abs
 
 
 def coupled_modes(m: RunMetrics) -> set[tuple[str, str]]:

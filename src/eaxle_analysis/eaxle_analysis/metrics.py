@@ -111,6 +111,7 @@ class WindowMetrics:
     lateral_acceleration_mean: float  # |mean a_y|, m/s²
     delta_tw_capacity_mode1: float  # mean feasible |ΔT_w| of Mode 1 at the run's T_Σ* (eq. 23), N·m
     delta_tw_capacity_mode2a: float  # of Mode 2A at the run's T_Σ* and clutch slip (eq. 30), N·m
+    saturated_share: float  # share of the window in which the allocation could not meet the request (at capacity)
     delta_tw_gain: float | None = None  # |mean ΔT_w| / the baseline's
     baseline: str | None = None  # label of the baseline run
 
@@ -273,6 +274,7 @@ def window_metrics(run: Run) -> WindowMetrics:
         lateral_acceleration_mean=abs(float(np.mean(vehicle.ay[m_v]))),
         delta_tw_capacity_mode1=float(np.mean(tv.delta_tw_max_mode1[m_tv])),
         delta_tw_capacity_mode2a=float(np.mean(tv.delta_tw_max_mode2a[m_tv])),
+        saturated_share=float(np.mean(tv.saturated[m_tv])),
     )
 
 

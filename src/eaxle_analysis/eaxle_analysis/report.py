@@ -120,6 +120,7 @@ WINDOW_ROWS: tuple[tuple[str, Getter], ...] = (
      lambda m: num(m.window.delta_tw_capacity_mode1 if m.window else None, 1)),
     ("ΔT_w capacity Mode 2A at the run's T_Σ*, eq. 30 (N·m)",
      lambda m: num(m.window.delta_tw_capacity_mode2a if m.window else None, 1)),
+    ("share of the window at the mode's capacity", lambda m: num(m.window.saturated_share if m.window else None, 3)),
 )  # fmt: skip
 
 COMMON_ROWS: tuple[tuple[str, Getter], ...] = (

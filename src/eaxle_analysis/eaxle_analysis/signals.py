@@ -132,6 +132,7 @@ class TvSignals(TopicSignals):
     delta_tw_max_mode1: F
     delta_tw_max_mode2a: F
     t_sum: F
+    saturated: Array
 
 
 @dataclasses.dataclass(frozen=True)

@@ -26,9 +26,16 @@ def test_the_paper_scenarios_are_shipped() -> None:
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_scenario_file_sets_every_key(name: str) -> None:
-    """Only ``sim`` entries, every ``scenario.*`` key given (nothing leaks from the defaults), flat values."""
+    """``sim`` entries, every ``scenario.*`` key given (nothing leaks from the defaults), flat values.
+
+    Beside them at most the road grade the allocator's yaw-rate reference assumes, which must be the
+    scenario's (the allocator's default 0 stands for a flat road).
+    """
     entries = paramfile.read(SCENARIOS / f"{name}.yaml")
-    assert [node for node, _ in entries] == ["sim"]
+    assert [node for node, _ in entries] in (["sim"], ["sim", "allocator"])
+    controller = dict(entries[1][1]) if len(entries) > 1 else {}
+    assert set(controller) <= {"reference.road_grade"}
+    assert controller.get("reference.road_grade", 0.0) == entries[0][1]["scenario.grade"]
     keys = set(entries[0][1])
     assert keys == {f"scenario.{n}" for n in names(ScenarioParams)}
     for value in entries[0][1].values():

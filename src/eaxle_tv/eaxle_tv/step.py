@@ -10,7 +10,8 @@
 * **SAFE.** Both clutches open and the motor torque commands ramp to zero at ``safe_torque_ramp``
   per motor (:meth:`~eaxle_tv.allocation.Allocator.ramp_to_zero`); the yaw controller is told that
   nothing of its request was realized.
-* Otherwise one yaw-controller step (paper §5.2, eq. 55), one traction-control step (the slip limit
+* Otherwise one yaw-controller step (paper §5.2, eq. 55; its anti-windup told what the axle
+  realized of the last request, in Mode 1 what Mode 2A could have: eq. 30), one traction-control step (the slip limit
   of each driven wheel), one allocation in the mode in force (§3.2–3.4) within those limits and one
   clutch-command step (eqs. 44–46), as :mod:`eaxle_tv.yawcontrol`, :mod:`eaxle_tv.traction`,
   :mod:`eaxle_tv.allocation` and :mod:`eaxle_tv.clutchcmd` define them; in Mode 2A
@@ -39,7 +40,7 @@ from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, TvState, YawControlle
 
 NS = 1e-9
 #: Enum members of the per-step path (a member lookup costs more than the comparison).
-_SAFE, _SLIP, _LOCK, _C1 = Mode.SAFE, Mode.MODE_2A, Mode.MODE_2B, Clutch.C1
+_SAFE, _INDEPENDENT, _SLIP, _LOCK, _C1 = Mode.SAFE, Mode.MODE_1, Mode.MODE_2A, Mode.MODE_2B, Clutch.C1
 
 
 @schema
@@ -94,6 +95,7 @@ class ControlStep:
         self._ramp = p.safe_torque_ramp
         self._yaw_speed = p.yaw_control.min_speed
         self._clock = clock
+        self._reach = 0.0  # Mode 2A's feasible |ΔT_w| toward the last request (eq. 30), N·m
 
     def mode_received(self, stamp_ns: int, mode: Mode, clutch: Clutch) -> None:
         """A ModeState stamped ``stamp_ns``: in force from the first step after it."""
@@ -132,6 +134,8 @@ class ControlStep:
         mode = self.mode if now_ns - self.mode_ns <= self._timeout_ns else _SAFE
         clutch = self.clutch
         realized = self.allocation.delta_tw if mode != _SAFE else math.nan
+        if mode == _INDEPENDENT:  # Mode 1's request winds up to what 2A could give: what the supervisor reads
+            realized = min(max(self.tv_state.delta_tw, -self._reach), self._reach)
         self.tv_state, tv = self.controller.step(
             self.tv_state, steer, v_x, yaw_rate, dt, realized, self.allocation.t_sum
         )
@@ -163,5 +167,6 @@ class ControlStep:
             self.lead_state, mode, clutch, a.t_c1, a.t_c2, slip_c1, slip_c2, dt
         )
         mode1, mode2a = self.allocator.feasible_delta_tw(t_sum, tv.delta_tw_request, w_left, w_right, limits)
+        self._reach = mode2a
         return StepResult(mode, a, cc, tv, tc, mode1, mode2a, solve)
 

@@ -13,10 +13,11 @@ Controller: a PI on the yaw-rate error gives a rear yaw moment M_z; ΔT_w* follo
 convention of eq. 55 (:func:`eaxle_model.statics.rear_yaw_moment`: a positive M_z, a left turn,
 needs ΔT_w < 0), with amplitude and rate limits. Anti-windup by conditional integration: the
 integrator stops whenever something holds the output back and integrating would push further:
-the request's own amplitude and rate limits, and the allocation, when the last request lay beyond
-the feasible set of the mode (the realized ΔT_w fell short of it; e.g. on the Mode 2A boundary of
-eq. 30). The request still exceeds the Mode 1 boundary whenever the car needs more than Mode 1
-gives, which is what the supervisor reads; it just stops growing where no mode can follow it.
+the request's own amplitude and rate limits, and the axle, when the last request lay beyond what
+it could realize (``realized`` fell short of it; e.g. on the Mode 2A boundary of eq. 30; in Mode 1
+the step passes what 2A could give, :class:`eaxle_tv.step.ControlStep`). The request exceeds the
+Mode 1 boundary whenever the car needs more than Mode 1 gives, which is what the supervisor reads;
+it stops growing where no mode can follow it.
 The integrator alone never exceeds the amplitude limit. Below ``min_speed`` the controller rests: the request
 goes to zero at the rate limit and the integrator is cleared.
 """

@@ -72,8 +72,9 @@ sim:
       slip_limit: 1.0          # 1, |κ'|, |tan α'| ≤ 1: beyond, the contact patch slides
 
     driver:                    # PI speed control, the same for every mode (paper §5.2)
-      speed_kp: 400.0          # N·m/(m/s): 1 m/s error -> 400 N·m of T_Σ (≈ 0.8·2T_0)
-      speed_ki: 400.0          # N·m/m: integral time kp/ki = 1 s
+      speed_kp: 1000.0         # N·m/(m/s): crossover kp/(m·R_w) ≈ 16 rad/s (2.6 Hz), above the 1.75 Hz at which
+                               #   T_Σ moves Mode 2A's ΔT_w limit (slope G_tv) through cornering drag (README)
+      speed_ki: 1000.0         # N·m/m: integral time kp/ki = 1 s
       torque_max: 700.0        # N·m, full pedal: above every mode's feasible T_Σ (2T_0 = 481, (1+λ)T_0 = 649)
 
     scenario:                  # default: the gentle straight drive (eaxle_bringup/scenarios/straight_gentle.yaml)
