@@ -82,7 +82,7 @@ def test_reference_at_80_kmh_is_within_2a_reach_for_eta_within_0_01(runs: Runs) 
     """η ± 0.01 around the shipped 0.85: Mode 2A still ≥ 5× better than Mode 1 at 80 km/h, 5°."""
     for eta in (0.84, 0.86):
         over = {"allocator.reference.adhesion_margin": eta}
-        m1 = runs.metrics(SCENARIO_II[0], "1", **over).window
+        m1 = runs.metrics(SCENARIO_II[0], "1", None, **over).window
         m2a = runs.metrics(SCENARIO_II[0], "2A", "C1", **over).window
         assert m1 is not None and m2a is not None
         assert m1.yaw_rate_error_mean_abs_deg_s >= 5.0 * m2a.yaw_rate_error_mean_abs_deg_s, (eta, m1, m2a)
@@ -97,7 +97,7 @@ def test_capability_at_80_kmh_does_not_depend_on_the_reference(runs: Runs) -> No
     """
     greedy = {"allocator.reference.adhesion_margin": 1.0}
     shipped = runs.metrics(SCENARIO_II[0], "1").window
-    mode1 = runs.metrics(SCENARIO_II[0], "1", **greedy).window
+    mode1 = runs.metrics(SCENARIO_II[0], "1", None, **greedy).window
     mode2a = runs.metrics(SCENARIO_II[0], "2A", "C1", **greedy).window
     assert shipped is not None and mode1 is not None and mode2a is not None
     assert shipped.saturated_share > 0.99 and mode1.saturated_share > 0.99 and mode2a.saturated_share > 0.99
