@@ -195,6 +195,10 @@ def pack_temperature(t: float) -> float:
     return 80.0 + 100.0 * max(t - 0.3, 0.0)
 
 
+#: The TvStatus capacities (Mode 1, Mode 2A) of the window trajectories, N·m.
+RIPPLE_CAPACITY = (81.0, 313.0)
+
+
 def window_trajectory(delta_tw: float, t_sum: float, error_deg: float, clutch_torque: float = 0.0) -> Trajectory:
     """After the step at 0.2 s: ΔT_w, T_Σ and the yaw-rate error hold constant; before it they are other values.
 
@@ -226,11 +230,15 @@ def window_trajectory(delta_tw: float, t_sum: float, error_deg: float, clutch_to
         }
 
     def tv(t: float) -> dict[str, Any]:
-        e = math.radians(error_deg) if steady(t) else math.radians(-40.0)
-        return {"yaw_rate_ref": 0.5, "yaw_rate_error": e, "delta_tw_request": delta_tw, "t_sum": t_sum}
+        # after the step a 10 Hz ripple of 0.1 deg/s peak to peak, whole periods in the window (mean 0)
+        e = math.radians(error_deg + 0.05 * math.sin(20.0 * math.pi * t)) if steady(t) else math.radians(-40.0)
+        return {"yaw_rate_ref": 0.5, "yaw_rate_error": e, "delta_tw_request": delta_tw, "t_sum": t_sum,
+                "delta_tw_max_mode1": RIPPLE_CAPACITY[0], "delta_tw_max_mode2a": RIPPLE_CAPACITY[1],
+                "saturated": steady(t) and t < 0.75}  # fmt: skip
 
     def vehicle(t: float) -> dict[str, Any]:
-        return {"vx": 22.2, "yaw_rate": 0.5, "steer_angle": 0.0873 if steady(t) else 0.0, "mu_rl": 1.6, "mu_rr": 1.6}
+        return {"vx": 22.2, "yaw_rate": 0.5, "ay": -16.0 if steady(t) else 0.0,
+                "steer_angle": 0.0873 if steady(t) else 0.0, "mu_rl": 1.6, "mu_rr": 1.6}  # fmt: skip
 
     def mode(t: float) -> dict[str, Any]:
         if clutch_torque != 0.0 and t >= 0.3:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +26,7 @@ from .conftest import S1_MODE1, S1_MODE2B, S2_MODE1, S2_MODE2A, Runs
 from .synthetic import (
     I_W,
     LAMBDA,
+    RIPPLE_CAPACITY,
     T_0,
     Trajectory,
     escape_scenario,
@@ -69,6 +71,11 @@ def test_scenario_2_known_answers_and_gain(runs: Runs) -> None:
         # α = T_Σ / (i_w·(T_lim,L + T_lim,R)) with both limits at 21 N·m (eq. 56)
         assert w.alpha_mean == pytest.approx(spec["t_sum"] / (I_W * 42.0), rel=1e-12)
         assert w.alpha_min == pytest.approx(w.alpha_mean, rel=1e-12)
+        assert w.yaw_rate_error_peak_to_peak_deg_s == pytest.approx(0.1, rel=1e-9)  # the 10 Hz ripple
+        assert w.yaw_rate_mean_deg_s == pytest.approx(math.degrees(0.5), rel=1e-12)
+        assert w.lateral_acceleration_mean == pytest.approx(16.0, rel=1e-12)  # |mean a_y| of a left turn
+        assert (w.delta_tw_capacity_mode1, w.delta_tw_capacity_mode2a) == pytest.approx(RIPPLE_CAPACITY)
+        assert w.saturated_share == pytest.approx(150 / 301)  # t ∈ [0.6, 0.75) of the 301 samples
     assert m2.window is not None and m1.window is not None
     assert delta_tw_gain(m2.window, m1.window) == pytest.approx(141.0 / 100.0)
     results = [RunResult(runs.s2_mode1, "m1", load_run(runs.s2_mode1), m1),
@@ -163,7 +170,9 @@ def test_a_window_recorded_in_part_is_marked_partial(
     assert w is not None and w.partial and m.is_partial
     assert w.covered == pytest.approx(covered)
     assert w.samples == round((covered[1] - covered[0]) * 1000) + 1
-    assert w.yaw_rate_error_mean_abs_deg_s == pytest.approx(S2_MODE1["error_deg"])  # the means of what is there
+    t = covered[0] + np.arange(w.samples) / 1000.0
+    ripple = 0.05 * float(np.mean(np.sin(20.0 * np.pi * t)))  # the trajectory's 10 Hz ripple over what is there
+    assert w.yaw_rate_error_mean_abs_deg_s == pytest.approx(S2_MODE1["error_deg"] + ripple)  # the means of what is there
     (reason,) = m.partial
     share = 100 * (covered[1] - covered[0]) / 0.3
     assert f"t ∈ [0.6, 0.9] s is only partly recorded (data t ∈ [{covered[0]:.3f}, {covered[1]:.3f}] s, " in reason
