@@ -11,13 +11,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from eaxle_analysis.bagread import read_bag
 from eaxle_analysis.metrics import EscapeMetrics
 
 from .closedloop import metrics_of, record
 
 SCENARIO = "scenario1_split_mu"
+WHEEL_RADIUS = 0.225  # m, R_w of the plant (sim.yaml vehicle.wheel_radius)
 
 
 def escape(root: Path, mu_high: float, mode: str, clutch: str | None = None) -> EscapeMetrics:
@@ -36,6 +39,22 @@ def test_2b_escapes_sooner_than_mode_1_over_mu_high(tmp_path: Path, mu_high: flo
     assert m1.escape_time is not None and m2b.escape_time is not None
     assert m1.escape_time > ratio * m2b.escape_time
     assert m2b.peak_high_mu_ratio <= m2b.a_uni * 1.25  # no clutch slam: the lock's aggregation, nothing above
+
+
+def test_at_mu_high_1_2_the_tire_not_the_axle_limits_the_escape(tmp_path: Path) -> None:
+    """μ_high·F_z·R_w < T_0: Mode 1's own motor already saturates the gripping tire, so no mode escapes sooner.
+
+    Forced 2B is 11 % slower there (0.539 against 0.486 s): the locked pair spins up while the lock
+    engages (src/eaxle_tv/README.md, Traction control). The bound holds that cost, not a tie.
+    """
+    m1, m2b = escape(tmp_path, 1.2, "1"), escape(tmp_path, 1.2, "2B", "C1")
+    bag = read_bag(tmp_path / "mu1.2_1", {"/eaxle/vehicle_state": ["fx_rl", "normal_load_rl"]})
+    tire = bag.tables["/eaxle/vehicle_state"]
+    capacity = 1.2 * tire["normal_load_rl"]  # N, the gripping tire's friction at each instant
+    assert float(np.max(tire["fx_rl"] / capacity)) > 0.95  # Mode 1 uses all the tire has
+    assert float(np.max(capacity)) * WHEEL_RADIUS < m1.t0  # and that is less than one motor gives (T_0)
+    assert m1.escape_time is not None and m2b.escape_time is not None
+    assert m2b.escape_time <= 1.15 * m1.escape_time
 
 
 def test_auto_engages_like_forced_2b(tmp_path: Path) -> None:
