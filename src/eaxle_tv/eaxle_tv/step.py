@@ -12,8 +12,8 @@
   nothing of its request was realized.
 * Otherwise one yaw-controller step (paper §5.2, eq. 55; its anti-windup told what the axle
   realized of the last request, in Mode 1 what Mode 2A could have: eq. 30), one traction-control
-  step (the slip limit of each driven wheel), one allocation in the mode in force (§3.2–3.4) within those limits and one
-  clutch-command step (eqs. 44–46), as :mod:`eaxle_tv.yawcontrol`, :mod:`eaxle_tv.traction`,
+  step (the slip limit of each driven wheel), one allocation in the mode in force (§3.2–3.4)
+  within those limits and one clutch-command step (eqs. 44–46), as :mod:`eaxle_tv.yawcontrol`, :mod:`eaxle_tv.traction`,
   :mod:`eaxle_tv.allocation` and :mod:`eaxle_tv.clutchcmd` define them; in Mode 2A
   the allocation's clutch torque is also bounded by the stick-slip guard (:mod:`eaxle_tv.stickguard`).
 
