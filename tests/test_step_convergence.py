@@ -54,6 +54,8 @@ RESOLUTION: dict[str, dict[str, float]] = {
         "yaw_rate_error_mean_abs_deg_s": YAW, "yaw_rate_error_mean_deg_s": YAW, "delta_tw_mean": TORQUE,
         "delta_tw_mean_abs": TORQUE, "delta_tw_shaft_mean": TORQUE, "t_sum_mean": TORQUE,
         "t_sum_shaft_mean": TORQUE, "alpha_mean": RATIO, "alpha_min": RATIO, "delta_tw_gain": RATIO,
+        "yaw_rate_error_peak_to_peak_deg_s": YAW, "yaw_rate_mean_deg_s": YAW, "lateral_acceleration_mean": SPEED,
+        "delta_tw_capacity_mode1": TORQUE, "delta_tw_capacity_mode2a": TORQUE, "saturated_share": RATIO,
     },
     "envelope": {"max_excess": 0.01 * TORQUE, "max_utilization": RATIO},
     "clutch": {"peak_abs_torque": TORQUE, "slip_energy": ENERGY},

@@ -202,7 +202,8 @@ def test_a_bad_spec_is_one_line_and_exit_status_2(
 def test_every_shipped_sweep_is_valid(path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["sweep", str(path), "--dry-run"]) == 0
     count = int(capsys.readouterr().out.strip().splitlines()[-1].split()[0])
-    expected = {"smoke": 4, "robustness_scenario1": 150, "robustness_scenario2": 96, "design_lambda": 28}
+    expected = {"smoke": 4, "robustness_scenario1": 150, "robustness_scenario2": 96, "design_lambda": 28,
+                "robustness_scenario2_local": 18}
     assert count == expected[path.stem]
 
 
