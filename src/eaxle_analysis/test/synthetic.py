@@ -230,8 +230,10 @@ def window_trajectory(delta_tw: float, t_sum: float, error_deg: float, clutch_to
         }
 
     def tv(t: float) -> dict[str, Any]:
-        # after the step a 10 Hz ripple of 0.1 deg/s peak to peak, whole periods in the window (mean 0)
-        e = math.radians(error_deg + 0.05 * math.sin(20.0 * math.pi * t)) if steady(t) else math.radians(-40.0)
+        # from 0.7 s a 10 Hz ripple of 0.1 deg/s peak to peak: two whole periods to the window's end (mean 0),
+        # none in the first third of the window (what a run cut there records)
+        ripple = 0.05 * math.sin(20.0 * math.pi * t) if t >= 0.7 else 0.0
+        e = math.radians(error_deg + ripple) if steady(t) else math.radians(-40.0)
         return {"yaw_rate_ref": 0.5, "yaw_rate_error": e, "delta_tw_request": delta_tw, "t_sum": t_sum,
                 "delta_tw_max_mode1": RIPPLE_CAPACITY[0], "delta_tw_max_mode2a": RIPPLE_CAPACITY[1],
                 "saturated": steady(t) and t < 0.75}  # fmt: skip

@@ -170,9 +170,7 @@ def test_a_window_recorded_in_part_is_marked_partial(
     assert w is not None and w.partial and m.is_partial
     assert w.covered == pytest.approx(covered)
     assert w.samples == round((covered[1] - covered[0]) * 1000) + 1
-    t = covered[0] + np.arange(w.samples) / 1000.0
-    ripple = 0.05 * float(np.mean(np.sin(20.0 * np.pi * t)))  # the 10 Hz ripple over what is there
-    assert w.yaw_rate_error_mean_abs_deg_s == pytest.approx(S2_MODE1["error_deg"] + ripple)  # means of what is there
+    assert w.yaw_rate_error_mean_abs_deg_s == pytest.approx(S2_MODE1["error_deg"])  # the means of what is there
     (reason,) = m.partial
     share = 100 * (covered[1] - covered[0]) / 0.3
     assert f"t ∈ [0.6, 0.9] s is only partly recorded (data t ∈ [{covered[0]:.3f}, {covered[1]:.3f}] s, " in reason
