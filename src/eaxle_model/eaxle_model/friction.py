@@ -60,7 +60,17 @@ def slip_torque_of(p: ClutchParams, f_n: float, slip_speed: float) -> float:
     )  # fmt: skip
 
 
-def normal_force_for(p: ClutchParams, t_c: float, slip_speed: float) -> float:
+def normal_force(
+    t_c: float, slip_speed: float, k_c: float, mu_s: float, mu_k: float, omega_s: float, delta: float, f_n_max: float
+) -> float:
     """F_N* = |T_c*|/(K_c μ_eq(Δω_c)), saturated at F_N,max: the inverse of eq. 46."""
-    mu = mu_eq(slip_speed, p.mu_static, p.mu_kinetic, p.stribeck_speed, p.stribeck_exponent)
-    return min(abs(t_c) / (p.torque_coefficient * mu), p.normal_force_max)
+    mu = mu_eq(slip_speed, mu_s, mu_k, omega_s, delta)
+    return min(abs(t_c) / (k_c * mu), f_n_max)
+
+
+def normal_force_for(p: ClutchParams, t_c: float, slip_speed: float) -> float:
+    """:func:`normal_force` with the parameters of ``p``."""
+    return normal_force(
+        t_c, slip_speed, p.torque_coefficient, p.mu_static, p.mu_kinetic, p.stribeck_speed,
+        p.stribeck_exponent, p.normal_force_max,
+    )  # fmt: skip

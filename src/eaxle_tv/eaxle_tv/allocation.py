@@ -70,7 +70,7 @@ class Allocator:
 
     def __init__(self, axle: AxleParams, params: AllocatorParams) -> None:
         self._i_w = axle.ratios.i_w
-        self._p = closedform.parameters(axle, params.slip_speed_min)
+        self.p = closedform.parameters(axle, params.slip_speed_min)
         # compile (or load from numba's cache) now, not within the first 1 kHz step
         self.allocate(0.0, 0.0, Mode.MODE_1, Clutch.NONE, 0.0, 0.0)
         self.feasible_delta_tw(0.0, 0.0, 0.0, 0.0)
@@ -78,11 +78,11 @@ class Allocator:
 
     def motor_limits(self, omega_m_left: float, omega_m_right: float) -> tuple[float, float]:
         """T_lim of each motor at its current speed (the shared envelope, paper §5)."""
-        return closedform.motor_limits(self._p, omega_m_left, omega_m_right)
+        return closedform.motor_limits(self.p, omega_m_left, omega_m_right)
 
     def slip_capacity(self, slip_speed: float) -> float:
         """|T_c| a clutch slipping at Δω_c ≠ 0 reaches: min(T_c,max(slip), K_c μ_eq(Δω_c) F_N,max) (eq. 46)."""
-        return closedform.slip_capacity(self._p, slip_speed)
+        return closedform.slip_capacity(self.p, slip_speed)
 
     def allocate(
         self,
@@ -106,7 +106,7 @@ class Allocator:
         A non-finite request counts as zero (the supervisor reports it as implausible).
         """
         return Allocation._make(closedform.allocate(
-            self._p, t_sum, delta_tw, int(mode), int(clutch), omega_m_left, omega_m_right, slip_speed,
+            self.p, t_sum, delta_tw, int(mode), int(clutch), omega_m_left, omega_m_right, slip_speed,
             traction[0], traction[1], clutch_limit,
         ))  # fmt: skip
 
@@ -118,11 +118,11 @@ class Allocator:
         Mode 1 is eq. 23 and Mode 2A eq. 30 with the slip capacity (the helping clutch, slipping
         the right way), both with the per-side envelopes at the current motor speeds.
         """
-        return closedform.feasible_delta_tw(self._p, t_sum, delta_tw, omega_m_left, omega_m_right)
+        return closedform.feasible_delta_tw(self.p, t_sum, delta_tw, omega_m_left, omega_m_right)
 
     def ramp_to_zero(self, previous: Allocation, step: float, t_sum: float, delta_tw: float) -> Allocation:
         """MODE_SAFE: both motor torques ``step`` N·m closer to zero than ``previous``, clutches open."""
         i_w = self._i_w
         u = i_w * max(previous.t_m_left - step, 0.0)
         v = i_w * max(previous.t_m_right - step, 0.0)
-        return Allocation._make(closedform.finish(self._p, u, v, 0.0, False, t_sum, delta_tw))
+        return Allocation._make(closedform.finish(self.p, u, v, 0.0, False, t_sum, delta_tw))

@@ -28,20 +28,43 @@ from collections import deque
 from collections.abc import Callable
 from typing import NamedTuple
 
+import numpy as np
+from numpy.typing import NDArray
+
 from eaxle_model.axle import AxleParams
 from eaxle_model.modes import Clutch, Mode
 from eaxle_params.schema import schema, spec
+from eaxle_plant.jitcache import stamp, stamped_njit
+from eaxle_tv import clip as clip_module
+from eaxle_tv import closedform, clutchcmd, traction, yawcontrol
 from eaxle_tv.allocation import Allocation, Allocator, AllocatorParams
-from eaxle_tv.clutchcmd import ClutchCommand, ClutchCommander, ClutchCommandParams, LeadState
+from eaxle_tv.clutchcmd import ClutchCommand, ClutchCommander, ClutchCommandParams
 from eaxle_tv.stickguard import StickGuard, StickGuardParams
-from eaxle_tv.traction import TractionControl, TractionOutput, TractionParams, TractionState
+from eaxle_tv.traction import TractionControl, TractionOutput, TractionParams
 from eaxle_tv.vehicle import VehicleModel
-from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, TvState, YawController, YawControlParams
+from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, YawController, YawControlParams
 
 NS = 1e-9
 #: Enum members of the per-step path (a member lookup costs more than the comparison).
-_SAFE, _INDEPENDENT, _SLIP, _LOCK, _C1 = Mode.SAFE, Mode.MODE_1, Mode.MODE_2A, Mode.MODE_2B, Clutch.C1
+_SAFE, _SLIP, _C1 = Mode.SAFE, Mode.MODE_2A, Clutch.C1
 
+#: The modules whose functions the compiled step calls (their own stamps cover what they compile in).
+COMPILED_IN = tuple({
+    m.__name__: m
+    for m in (closedform, yawcontrol, traction, clutchcmd, clip_module,
+              *closedform.COMPILED_IN, *yawcontrol.COMPILED_IN, *clutchcmd.COMPILED_IN)
+}.values())  # fmt: skip
+_compiled = stamped_njit(stamp(COMPILED_IN, ()))
+clip = _compiled(clip_module.clip)
+
+#: Mode codes, frozen into the machine code.
+_SAFE_CODE, _MODE_1_CODE, _LOCK_CODE, _C1_CODE = int(Mode.SAFE), int(Mode.MODE_1), int(Mode.MODE_2B), int(Clutch.C1)
+
+#: The state vector of the compiled step: the :class:`~eaxle_tv.yawcontrol.TvState` fields, the
+#: :class:`~eaxle_tv.traction.WheelSlip` fields of the left and the right wheel, the
+#: :class:`~eaxle_tv.clutchcmd.LeadState` fields, the last :class:`~eaxle_tv.allocation.Allocation`
+#: and Mode 2A's feasible |ΔT_w| toward the last request (eq. 30).
+TV, WHEEL_L, WHEEL_R, LEAD, LAST, REACH, N_STATE = 0, 4, 9, 14, 16, 24, 25
 
 @schema
 class AllocatorConfig:
@@ -73,6 +96,94 @@ class StepResult(NamedTuple):
     solve_time: float  # s of wall clock for the allocation (0 without a clock)
 
 
+#: One step's outputs: the Allocation, ClutchCommand, TvOutput and TractionOutput fields, then the
+#: feasible |ΔT_w| of Mode 1 (eq. 23) and Mode 2A (eq. 30).
+Outputs = tuple[
+    float, float, float, float, float, float, bool, bool, float, float, bool, bool, float, float, float, float,
+    float, float, float, float, float, float, float, float,
+]
+
+
+@_compiled
+def control_step(
+    p_alloc: NDArray[np.float64],
+    p_yaw: NDArray[np.float64],
+    p_tc: NDArray[np.float64],
+    p_cc: NDArray[np.float64],
+    s: NDArray[np.float64],
+    mode: int,
+    clutch: int,
+    dt: float,
+    ramp: float,
+    yaw_speed: float,
+    clutch_limit: float,
+    steer: float,
+    t_sum: float,
+    v_x: float,
+    yaw_rate: float,
+    omega_m_left: float,
+    omega_m_right: float,
+    slip_c1: float,
+    slip_c2: float,
+    a_x: float,
+    wheel_left: float,
+    wheel_right: float,
+    shaft_left: float,
+    shaft_right: float,
+) -> Outputs:
+    """Yaw control, traction control, allocation and clutch command in ``mode`` (module docstring).
+
+    ``s`` is the state (:data:`N_STATE` values, updated in place); ``ramp`` the SAFE ramp per step,
+    N·m; ``yaw_speed`` the speed above which the yaw controller acts; ``clutch_limit`` the stick-slip
+    guard's bound on a slipping clutch's |T_c|. The rest are :meth:`ControlStep.step`'s inputs.
+    """
+    last_t_sum, last_delta_tw = s[LAST + 4], s[LAST + 5]
+    realized = last_delta_tw if mode != _SAFE_CODE else math.nan
+    if mode == _MODE_1_CODE:  # Mode 1's request winds up to what 2A could give: what the supervisor reads
+        realized = clip(s[TV + 2], -s[REACH], s[REACH])
+    r_lag, integral, request, drive, r_ref, r_lin, error, d_req = yawcontrol.step(
+        p_yaw, s[TV], s[TV + 1], s[TV + 2], s[TV + 3], steer, v_x, yaw_rate, dt, realized, last_t_sum
+    )
+    s[TV], s[TV + 1], s[TV + 2], s[TV + 3] = r_lag, integral, request, drive
+    left = (s[WHEEL_L], s[WHEEL_L + 1], s[WHEEL_L + 2] != 0.0, s[WHEEL_L + 3], s[WHEEL_L + 4])
+    right = (s[WHEEL_R], s[WHEEL_R + 1], s[WHEEL_R + 2] != 0.0, s[WHEEL_R + 3], s[WHEEL_R + 4])
+    tc = traction.step(
+        p_tc, left, right, v_x, a_x, yaw_rate, wheel_left, wheel_right, shaft_left, shaft_right,
+        0.5 * (last_t_sum + last_delta_tw), 0.5 * (last_t_sum - last_delta_tw), dt,
+    )  # fmt: skip
+    s[WHEEL_L], s[WHEEL_L + 1], s[WHEEL_L + 2], s[WHEEL_L + 3], s[WHEEL_L + 4] = tc[0], tc[1], tc[2], tc[3], tc[4]
+    s[WHEEL_R], s[WHEEL_R + 1], s[WHEEL_R + 2], s[WHEEL_R + 3], s[WHEEL_R + 4] = tc[5], tc[6], tc[7], tc[8], tc[9]
+    lim_l, lim_r = tc[14], tc[15]
+    if mode == _SAFE_CODE:
+        i_w = p_alloc[closedform.I_W]
+        u = i_w * max(s[LAST] - ramp, 0.0)
+        v = i_w * max(s[LAST + 1] - ramp, 0.0)
+        a = closedform.finish(p_alloc, u, v, 0.0, False, t_sum, 0.0)
+    else:
+        slip = slip_c1 if clutch == _C1_CODE else slip_c2
+        # Where the yaw controller acts, traction control takes drive torque away and leaves ΔT_w to
+        # it; at a launch (below its speed) the allocation may move a capped wheel's share onto the
+        # gripping one (select-high), and in 2B only the gripping wheel's bound applies anyway.
+        launch = mode == _LOCK_CODE or abs(v_x) < yaw_speed
+        drive_max = traction.drive_limit(lim_l, lim_r, d_req)
+        drive_t = t_sum if launch else min(t_sum, drive_max)
+        a = closedform.allocate(
+            p_alloc, drive_t, d_req, mode, clutch, omega_m_left, omega_m_right, slip, lim_l, lim_r, clutch_limit
+        )
+    s[LAST], s[LAST + 1], s[LAST + 2], s[LAST + 3] = a[0], a[1], a[2], a[3]
+    s[LAST + 4], s[LAST + 5], s[LAST + 6], s[LAST + 7] = a[4], a[5], a[6], a[7]
+    f1, f2, n1, n2, lock1, lock2 = clutchcmd.step(
+        p_cc, s[LEAD], s[LEAD + 1], mode, clutch, a[2], a[3], slip_c1, slip_c2, dt
+    )
+    s[LEAD], s[LEAD + 1] = f1, f2
+    mode1, mode2a = closedform.feasible_delta_tw(p_alloc, t_sum, d_req, omega_m_left, omega_m_right)
+    s[REACH] = mode2a
+    return (
+        a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], n1, n2, lock1, lock2, r_ref, r_lin, error, d_req,
+        tc[10], tc[11], tc[12], tc[13], lim_l, lim_r, mode1, mode2a,
+    )  # fmt: skip
+
+
 class ControlStep:
     """The allocator's state from step to step (module docstring)."""
 
@@ -82,20 +193,22 @@ class ControlStep:
         self.commander = ClutchCommander(p.axle.clutch, p.clutch_command)
         self.traction = TractionControl(p.vehicle, p.traction)
         self.stick_guard = StickGuard(p.axle, p.stick_guard)
-        self.tv_state = TvState()
-        self.traction_state = TractionState()
-        self.lead_state = LeadState()
         self.mode = Mode.MODE_1
         self.clutch = Clutch.NONE
         self.mode_ns = start_ns  # a ModeState is due within mode_timeout of the start
         self.modes: deque[tuple[int, Mode, Clutch]] = deque()  # received, not yet in force
         self.last_ns: int | None = None
-        self.allocation: Allocation = self.allocator.allocate(0.0, 0.0, Mode.SAFE, Clutch.NONE, 0.0, 0.0)
+        self.state = state = np.zeros(N_STATE, dtype=np.float64)
+        wheel = traction.WheelSlip()
+        state[WHEEL_L : WHEEL_L + 5] = state[WHEEL_R : WHEEL_R + 5] = tuple(wheel)
+        state[LAST : LAST + 8] = self.allocator.allocate(0.0, 0.0, Mode.SAFE, Clutch.NONE, 0.0, 0.0)
+        self._params = (self.allocator.p, self.controller.p, self.traction.p, self.commander.p)
         self._timeout_ns = round(p.mode_timeout / NS)
         self._ramp = p.safe_torque_ramp
         self._yaw_speed = p.yaw_control.min_speed
         self._clock = clock
-        self._reach = 0.0  # Mode 2A's feasible |ΔT_w| toward the last request (eq. 30), N·m
+        # compile (or load from numba's cache) now, not within the first 1 kHz step
+        control_step(*self._params, state.copy(), 0, 0, 0.0, 0.0, 0.0, math.inf, *[0.0] * 13)
 
     def mode_received(self, stamp_ns: int, mode: Mode, clutch: Clutch) -> None:
         """A ModeState stamped ``stamp_ns``: in force from the first step after it."""
@@ -133,39 +246,18 @@ class ControlStep:
         self.last_ns = now_ns
         mode = self.mode if now_ns - self.mode_ns <= self._timeout_ns else _SAFE
         clutch = self.clutch
-        realized = self.allocation.delta_tw if mode != _SAFE else math.nan
-        if mode == _INDEPENDENT:  # Mode 1's request winds up to what 2A could give: what the supervisor reads
-            realized = min(max(self.tv_state.delta_tw, -self._reach), self._reach)
-        self.tv_state, tv = self.controller.step(
-            self.tv_state, steer, v_x, yaw_rate, dt, realized, self.allocation.t_sum
-        )
-        last = self.allocation
-        self.traction_state, tc = self.traction.step(
-            self.traction_state, v_x, a_x, yaw_rate, (wheel_left, wheel_right), (shaft_left, shaft_right),
-            (0.5 * (last.t_sum + last.delta_tw), 0.5 * (last.t_sum - last.delta_tw)), dt,
-        )  # fmt: skip
-        w_left, w_right = omega_m_left, omega_m_right
+        cap = math.inf
+        if mode == _SLIP:
+            cap = self.stick_guard.torque_limit(slip_c1 if clutch == _C1 else slip_c2, v_x)
         clock = self._clock
         start = clock() if clock is not None else 0.0
-        if mode == _SAFE:
-            a = self.allocator.ramp_to_zero(self.allocation, self._ramp * dt, t_sum, 0.0)
-        else:
-            slip = slip_c1 if clutch == _C1 else slip_c2
-            cap = self.stick_guard.torque_limit(slip, v_x) if mode == _SLIP else math.inf
-            # Where the yaw controller acts, traction control takes drive torque away and leaves ΔT_w to
-            # it; at a launch (below its speed) the allocation may move a capped wheel's share onto the
-            # gripping one (select-high), and in 2B only the gripping wheel's bound applies anyway.
-            launch = mode == _LOCK or abs(v_x) < self._yaw_speed
-            drive = t_sum if launch else min(t_sum, tc.drive_limit(tv.delta_tw_request))
-            a = self.allocator.allocate(
-                drive, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, tc.limits, cap
-            )
+        out = control_step(
+            *self._params, self.state, int(mode), int(clutch), dt, self._ramp * dt, self._yaw_speed, cap, steer,
+            t_sum, v_x, yaw_rate, omega_m_left, omega_m_right, slip_c1, slip_c2, a_x, wheel_left, wheel_right,
+            shaft_left, shaft_right,
+        )  # fmt: skip
         solve = clock() - start if clock is not None else 0.0
-        self.allocation = a
-        self.lead_state, cc = self.commander.step(
-            self.lead_state, mode, clutch, a.t_c1, a.t_c2, slip_c1, slip_c2, dt
-        )
-        mode1, mode2a = self.allocator.feasible_delta_tw(t_sum, tv.delta_tw_request, w_left, w_right)
-        self._reach = mode2a
-        return StepResult(mode, a, cc, tv, tc, mode1, mode2a, solve)
-
+        return StepResult(
+            mode, Allocation._make(out[:8]), ClutchCommand._make(out[8:12]), TvOutput._make(out[12:16]),
+            TractionOutput._make(out[16:22]), out[22], out[23], solve,
+        )  # fmt: skip

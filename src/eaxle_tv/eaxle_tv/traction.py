@@ -41,12 +41,24 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numpy as np
+from numpy.typing import NDArray
+
 from eaxle_params.schema import schema, spec
-from eaxle_tv.clip import clip
+from eaxle_plant.jitcache import stamp, stamped_njit
+from eaxle_tv import clip as clip_module
 from eaxle_tv.vehicle import G, VehicleModel
+
+_compiled = stamped_njit(stamp((clip_module,), ()))
+clip = _compiled(clip_module.clip)
 
 #: |κ'| beyond which the contact patch slides (the deflection does not grow further).
 SLIP_BOUND = 1.0
+
+#: Indices of the parameter vector (:func:`parameters`).
+ENABLED, PEAK_SLIP, MARGIN, MU_MIN, TAU_MU, J_W, SIGMA, TAU, KP, KI, RELEASE = range(11)
+RADIUS, HALF_TRACK, LOAD_STATIC, LOAD_PER_ACCEL = range(11, 15)
+N_PARAMS = 15
 
 
 @schema
@@ -105,7 +117,126 @@ class TractionOutput(NamedTuple):
         the allocation would keep T_Σ first and shift the capped wheel's share onto the other one,
         turning a slipping inner wheel into an unrequested ΔT_w toward oversteer.
         """
-        return max(0.0, min(2.0 * self.limit_left - delta_tw, 2.0 * self.limit_right + delta_tw))
+        return float(drive_limit(self.limit_left, self.limit_right, delta_tw))
+
+
+def parameters(vehicle: VehicleModel, p: TractionParams) -> NDArray[np.float64]:
+    """The traction control as the compiled step reads it."""
+    m, big_l = vehicle.mass, vehicle.wheelbase
+    values = {
+        ENABLED: float(p.enabled), PEAK_SLIP: p.peak_slip_per_mu, MARGIN: p.slip_margin, MU_MIN: p.mu_min,
+        TAU_MU: p.estimate_time, J_W: p.wheel_inertia, SIGMA: p.relaxation_length, TAU: p.time_constant,
+        KP: p.kp, KI: p.ki, RELEASE: p.release_margin, RADIUS: vehicle.wheel_radius,
+        HALF_TRACK: 0.5 * vehicle.track_rear,
+        LOAD_STATIC: 0.5 * m * G * vehicle.cg_to_front / big_l,  # N per rear wheel at rest
+        LOAD_PER_ACCEL: 0.5 * m * vehicle.cg_height / big_l,  # N per m/s² of a_x
+    }  # fmt: skip
+    out = np.empty(N_PARAMS, dtype=np.float64)
+    for index, value in values.items():
+        out[index] = value
+    return out
+
+
+#: One wheel after a step: the :class:`WheelSlip` fields, then T_w,max and κ'.
+Wheel = tuple[float, float, bool, float, float, float, float]
+
+
+@_compiled
+def wheel_step(
+    p: NDArray[np.float64],
+    deflection: float,
+    integral_last: float,
+    limited_last: bool,
+    wheel_speed: float,
+    friction_last: float,
+    ground_speed: float,
+    omega_w: float,
+    t_s: float,
+    load: float,
+    t_w: float,
+    dt: float,
+) -> Wheel:
+    """One wheel's observer and limiter (module docstring); the state comes in field by field."""
+    sigma = p[SIGMA]
+    if not (math.isfinite(omega_w) and math.isfinite(t_w) and math.isfinite(t_s)):
+        bound = integral_last if limited_last else math.inf
+        return deflection, integral_last, limited_last, wheel_speed, friction_last, bound, deflection / sigma
+    r = p[RADIUS]
+    slip_speed = omega_w * r - ground_speed
+    rate = abs(ground_speed) / sigma  # 1/s, the observer's relaxation
+    if rate * dt > 1e-9:
+        decay = math.exp(-rate * dt)
+        u = deflection * decay + slip_speed / rate * (1.0 - decay)
+    else:
+        u = deflection + slip_speed * dt
+    u = clip(u, -SLIP_BOUND * sigma, SLIP_BOUND * sigma)
+    kappa = u / sigma
+    accel = (omega_w - wheel_speed) / dt if math.isfinite(wheel_speed) else 0.0
+    used = abs(t_s - p[J_W] * accel) / (r * load)  # |F̂_x|/F̂_z
+    friction = friction_last + (1.0 - math.exp(-dt / p[TAU_MU])) * (used - friction_last)
+    slip_max = p[MARGIN] * p[PEAK_SLIP] * max(friction, p[MU_MIN])
+    allowed = (slip_max * sigma - u) / p[TAU] + rate * u  # s*, m/s
+    excess = slip_speed - allowed
+    limited, integral = limited_last, integral_last
+    bound = math.inf
+    if not limited and excess > 0.0:
+        limited, integral = True, max(t_w, 0.0)  # bumpless: start from the torque the wheel carries
+    if limited:
+        integral = max(0.0, integral - p[KI] * excess * dt)
+        bound = max(0.0, integral - p[KP] * excess)
+        if excess < 0.0 and bound > t_w + p[RELEASE]:
+            limited = False  # the road carries more than is asked
+    if not limited:
+        return u, 0.0, False, omega_w, friction, math.inf, kappa
+    return u, integral, True, omega_w, friction, bound, kappa
+
+
+#: Both wheels after a step: the left and the right :class:`WheelSlip` fields, then the
+#: :class:`TractionOutput` fields.
+Step = tuple[
+    float, float, bool, float, float, float, float, bool, float, float, float, float, float, float, float, float
+]
+
+
+@_compiled
+def step(
+    p: NDArray[np.float64],
+    left: tuple[float, float, bool, float, float],
+    right: tuple[float, float, bool, float, float],
+    v_x: float,
+    a_x: float,
+    yaw_rate: float,
+    omega_left: float,
+    omega_right: float,
+    shaft_left: float,
+    shaft_right: float,
+    wheel_torque_left: float,
+    wheel_torque_right: float,
+    dt: float,
+) -> Step:
+    """Both wheels' step (:meth:`TractionControl.step` states the arguments)."""
+    sigma = p[SIGMA]
+    if not (p[ENABLED] != 0.0 and math.isfinite(v_x) and math.isfinite(yaw_rate) and dt > 0.0):
+        lim_l = left[1] if left[2] else math.inf
+        lim_r = right[1] if right[2] else math.inf
+        return (*left, *right, left[0] / sigma, right[0] / sigma, left[4], right[4], lim_l, lim_r)
+    turn = yaw_rate * p[HALF_TRACK]
+    load = max(p[LOAD_STATIC] + p[LOAD_PER_ACCEL] * (a_x if math.isfinite(a_x) else 0.0), 1.0)
+    u_l, i_l, on_l, w_l, f_l, lim_l, k_l = wheel_step(
+        p, left[0], left[1], left[2], left[3], left[4], v_x - turn, omega_left, shaft_left, load,
+        wheel_torque_left, dt,
+    )  # fmt: skip
+    u_r, i_r, on_r, w_r, f_r, lim_r, k_r = wheel_step(
+        p, right[0], right[1], right[2], right[3], right[4], v_x + turn, omega_right, shaft_right, load,
+        wheel_torque_right, dt,
+    )  # fmt: skip
+    return u_l, i_l, on_l, w_l, f_l, u_r, i_r, on_r, w_r, f_r, k_l, k_r, f_l, f_r, lim_l, lim_r
+
+
+@_compiled
+def drive_limit(limit_left: float, limit_right: float, delta_tw: float) -> float:
+    """:meth:`TractionOutput.drive_limit` of the bounds (T_wL,max, T_wR,max)."""
+    return max(0.0, min(2.0 * limit_left - delta_tw, 2.0 * limit_right + delta_tw))
 
 
 class TractionControl:
@@ -113,11 +244,7 @@ class TractionControl:
 
     def __init__(self, vehicle: VehicleModel, params: TractionParams) -> None:
         self.params = params
-        self._radius = vehicle.wheel_radius
-        self._half_track = 0.5 * vehicle.track_rear
-        m, big_l = vehicle.mass, vehicle.wheelbase
-        self._load_static = 0.5 * m * G * vehicle.cg_to_front / big_l  # N per rear wheel at rest
-        self._load_per_accel = 0.5 * m * vehicle.cg_height / big_l  # N per m/s² of a_x
+        self.p = parameters(vehicle, params)
 
     def step(
         self,
@@ -135,58 +262,9 @@ class TractionControl:
 
         Non-finite inputs or ``dt ≤ 0`` hold the state and lift no limit that holds.
         """
-        if not (self.params.enabled and math.isfinite(v_x) and math.isfinite(yaw_rate) and dt > 0.0):
-            return state, self._hold(state)
-        turn = yaw_rate * self._half_track
-        load = max(self._load_static + self._load_per_accel * (a_x if math.isfinite(a_x) else 0.0), 1.0)
-        left, lim_l, k_l = self._wheel(state.left, v_x - turn, omega_w[0], shaft_torque[0], load, wheel_torque[0], dt)
-        right, lim_r, k_r = self._wheel(state.right, v_x + turn, omega_w[1], shaft_torque[1], load, wheel_torque[1], dt)
-        return TractionState(left, right), TractionOutput(k_l, k_r, left.friction, right.friction, lim_l, lim_r)
-
-    def _hold(self, state: TractionState) -> TractionOutput:
-        sigma = self.params.relaxation_length
-        left, right = state
-        return TractionOutput(
-            left.deflection / sigma,
-            right.deflection / sigma,
-            left.friction,
-            right.friction,
-            left.integral if left.limited else math.inf,
-            right.integral if right.limited else math.inf,
-        )
-
-    def _wheel(
-        self, w: WheelSlip, ground_speed: float, omega_w: float, t_s: float, load: float, t_w: float, dt: float
-    ) -> tuple[WheelSlip, float, float]:
-        """(state, T_w,max, κ') of one wheel."""
-        p = self.params
-        sigma = p.relaxation_length
-        if not (math.isfinite(omega_w) and math.isfinite(t_w) and math.isfinite(t_s)):
-            return w, (w.integral if w.limited else math.inf), w.deflection / sigma
-        r = self._radius
-        slip_speed = omega_w * r - ground_speed
-        rate = abs(ground_speed) / sigma  # 1/s, the observer's relaxation
-        if rate * dt > 1e-9:
-            decay = math.exp(-rate * dt)
-            u = w.deflection * decay + slip_speed / rate * (1.0 - decay)
-        else:
-            u = w.deflection + slip_speed * dt
-        u = clip(u, -SLIP_BOUND * sigma, SLIP_BOUND * sigma)
-        kappa = u / sigma
-        accel = (omega_w - w.wheel_speed) / dt if math.isfinite(w.wheel_speed) else 0.0
-        used = abs(t_s - p.wheel_inertia * accel) / (r * load)  # |F̂_x|/F̂_z
-        friction = w.friction + (1.0 - math.exp(-dt / p.estimate_time)) * (used - w.friction)
-        slip_max = p.slip_margin * p.peak_slip_per_mu * max(friction, p.mu_min)
-        allowed = (slip_max * sigma - u) / p.time_constant + rate * u  # s*, m/s
-        excess = slip_speed - allowed
-        limited, integral = w.limited, w.integral
-        if not limited and excess > 0.0:
-            limited, integral = True, max(t_w, 0.0)  # bumpless: start from the torque the wheel carries
-        if limited:
-            integral = max(0.0, integral - p.ki * excess * dt)
-            bound = max(0.0, integral - p.kp * excess)
-            if excess < 0.0 and bound > t_w + p.release_margin:
-                limited = False  # the road carries more than is asked
-        if not limited:
-            return WheelSlip(u, 0.0, False, omega_w, friction), math.inf, kappa
-        return WheelSlip(u, integral, True, omega_w, friction), bound, kappa
+        out = step(
+            self.p, state.left, state.right, v_x, a_x, yaw_rate, omega_w[0], omega_w[1],
+            shaft_torque[0], shaft_torque[1], wheel_torque[0], wheel_torque[1], dt,
+        )  # fmt: skip
+        left, right = WheelSlip._make(out[:5]), WheelSlip._make(out[5:10])
+        return TractionState(left, right), TractionOutput._make(out[10:])

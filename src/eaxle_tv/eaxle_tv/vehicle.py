@@ -19,6 +19,22 @@ from eaxle_params.schema import ParameterError, schema, spec
 G = 9.80665
 
 
+def bicycle_yaw_rate(v_x: float, steer: float, wheelbase: float, understeer: float) -> float:
+    """Steady-state yaw rate of the bicycle model, r = v_x δ/(L + K_us v_x²), rad/s."""
+    return v_x * steer / (wheelbase + understeer * v_x * v_x)
+
+
+def normal_load(v_x: float, grade: float, lift_area: float, air_density: float, mass: float) -> float:
+    """g_n = g·cos θ + C_L A ρ v²/(2m): the car's normal load per unit mass on the grade θ, m/s²."""
+    return G * math.cos(grade) + lift_area * air_density * v_x * v_x / (2.0 * mass)
+
+
+def friction_circle(mu: float, g_n: float, drive: float) -> float:
+    """√((μ g_n)² − a_d²), m/s²: the lateral acceleration left when the drive uses a_d (0 when it uses all)."""
+    total = mu * g_n
+    return math.sqrt(max(total * total - drive * drive, 0.0))
+
+
 @schema
 class VehicleModel:
     """Mass, geometry and linear tire stiffness of the controller's bicycle model."""
@@ -61,11 +77,11 @@ class VehicleModel:
 
     def steady_yaw_rate(self, v_x: float, steer: float) -> float:
         """Steady-state yaw rate of the bicycle model, r = v_x δ/(L + K_us v_x²), rad/s."""
-        return v_x * steer / (self.wheelbase + self.understeer_gradient * v_x * v_x)
+        return bicycle_yaw_rate(v_x, steer, self.wheelbase, self.understeer_gradient)
 
     def normal_acceleration(self, v_x: float, grade: float = 0.0) -> float:
         """g_n = g·cos θ + C_L A ρ v²/(2m): the car's normal load per unit mass on the grade θ, m/s²."""
-        return G * math.cos(grade) + self.lift_area * self.air_density * v_x * v_x / (2.0 * self.mass)
+        return normal_load(v_x, grade, self.lift_area, self.air_density, self.mass)
 
     def max_lateral_acceleration(self, mu: float, v_x: float, grade: float = 0.0, drive: float = 0.0) -> float:
         """The friction circle of the whole car, √((μ g_n)² − a_d²), m/s² (0 when the drive uses it all).
@@ -75,8 +91,7 @@ class VehicleModel:
         satisfies |(ΣF_x, ΣF_y)| ≤ μ ΣF_z = μ m g_n however the loads are distributed and whatever yaw
         moment the axle adds: a bound no mode can exceed in steady cornering.
         """
-        total = mu * self.normal_acceleration(v_x, grade)
-        return math.sqrt(max(total * total - drive * drive, 0.0))
+        return friction_circle(mu, self.normal_acceleration(v_x, grade), drive)
 
     @property
     def delta_tw_per_yaw_moment(self) -> float:

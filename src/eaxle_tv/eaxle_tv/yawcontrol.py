@@ -27,9 +27,27 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numpy as np
+from numpy.typing import NDArray
+
 from eaxle_params.schema import schema, spec
-from eaxle_tv.clip import clip
+from eaxle_plant.jitcache import stamp, stamped_njit
+from eaxle_tv import clip as clip_module
+from eaxle_tv import vehicle as vehicle_module
 from eaxle_tv.vehicle import VehicleModel
+
+#: The modules whose functions are compiled in here.
+COMPILED_IN = (clip_module, vehicle_module)
+_compiled = stamped_njit(stamp(COMPILED_IN, ()))
+clip = _compiled(clip_module.clip)
+bicycle_yaw_rate = _compiled(vehicle_module.bicycle_yaw_rate)
+normal_load = _compiled(vehicle_module.normal_load)
+friction_circle = _compiled(vehicle_module.friction_circle)
+
+#: Indices of the parameter vector (:func:`parameters`).
+KP, KI, LIMIT, RATE, MIN_SPEED, TAU_R, TAU_D, ETA, MU, GRADE = range(10)
+WHEELBASE, UNDERSTEER, LIFT_AREA, AIR_DENSITY, MASS, GAIN, INTEGRAL_MAX, TOLERANCE, PER_TORQUE = range(10, 19)
+N_PARAMS = 19
 
 
 @schema
@@ -74,6 +92,92 @@ class TvOutput(NamedTuple):
     delta_tw_request: float  # ΔT_w*, N·m
 
 
+def parameters(vehicle: VehicleModel, reference: ReferenceParams, control: YawControlParams) -> NDArray[np.float64]:
+    """The controller as the compiled step reads it."""
+    gain = vehicle.delta_tw_per_yaw_moment  # ΔT_w per N·m of yaw moment (< 0)
+    values = {
+        KP: control.kp, KI: control.ki, LIMIT: control.delta_tw_limit, RATE: control.delta_tw_rate,
+        MIN_SPEED: control.min_speed, TAU_R: reference.time_constant, TAU_D: reference.drive_time,
+        ETA: reference.adhesion_margin, MU: reference.road_mu, GRADE: reference.road_grade,
+        WHEELBASE: vehicle.wheelbase, UNDERSTEER: vehicle.understeer_gradient, LIFT_AREA: vehicle.lift_area,
+        AIR_DENSITY: vehicle.air_density, MASS: vehicle.mass, GAIN: gain,
+        INTEGRAL_MAX: control.delta_tw_limit / abs(gain), TOLERANCE: 1e-6 * max(control.delta_tw_limit, 1.0),
+        PER_TORQUE: 1.0 / (vehicle.wheel_radius * vehicle.mass),
+    }  # fmt: skip
+    p = np.empty(N_PARAMS, dtype=np.float64)
+    for index, value in values.items():
+        p[index] = value
+    return p
+
+
+@_compiled
+def yaw_rate_limit(p: NDArray[np.float64], v_x: float, drive: float) -> float:
+    """η·a_y,max/v_x with the drive using ``drive`` m/s² of the friction, the largest |r_ref| (∞ at rest)."""
+    if v_x <= 0.0:
+        return math.inf
+    g_n = normal_load(v_x, p[GRADE], p[LIFT_AREA], p[AIR_DENSITY], p[MASS])
+    eta: float = p[ETA]
+    return eta * friction_circle(p[MU], g_n, drive) / v_x
+
+
+@_compiled
+def limit_request(p: NDArray[np.float64], raw: float, previous: float, step_max: float) -> float:
+    """ΔT_w* within its amplitude limit, then within ``step_max`` of the last request."""
+    limit = p[LIMIT]
+    amplitude = clip(raw, -limit, limit)
+    return clip(amplitude, previous - step_max, previous + step_max)
+
+
+Step = tuple[float, float, float, float, float, float, float, float]
+
+
+@_compiled
+def step(
+    p: NDArray[np.float64],
+    r_lagged: float,
+    integral_last: float,
+    previous: float,
+    drive_last: float,
+    steer: float,
+    v_x: float,
+    yaw_rate: float,
+    dt: float,
+    realized: float,
+    drive_torque: float,
+) -> Step:
+    """One controller step: the :class:`TvState` fields after it, then the :class:`TvOutput` fields
+    (:meth:`YawController.step` states the arguments; the state comes in field by field)."""
+    if not (math.isfinite(steer) and math.isfinite(v_x) and math.isfinite(yaw_rate) and dt > 0.0):
+        return r_lagged, integral_last, previous, drive_last, r_lagged, r_lagged, 0.0, previous
+    v = max(v_x, 0.0)
+    alpha = 1.0 - math.exp(-dt / p[TAU_R]) if p[TAU_R] > 0.0 else 1.0
+    r_lag = r_lagged + alpha * (bicycle_yaw_rate(v, steer, p[WHEELBASE], p[UNDERSTEER]) - r_lagged)
+    a_d = abs(drive_torque) * p[PER_TORQUE] if math.isfinite(drive_torque) else drive_last
+    beta = 1.0 - math.exp(-dt / p[TAU_D]) if p[TAU_D] > 0.0 else 1.0
+    drive = drive_last + beta * (a_d - drive_last)
+    cap = yaw_rate_limit(p, v, drive)
+    r_ref = clip(r_lag, -cap, cap)
+    error = r_ref - yaw_rate
+    step_max = p[RATE] * dt
+    if v < p[MIN_SPEED]:
+        out = clip(0.0, previous - step_max, previous + step_max)
+        return r_lag, 0.0, out, drive, r_ref, r_lag, error, out
+    gain = p[GAIN]
+    proportional = p[KP] * error
+    integral = integral_last + p[KI] * error * dt
+    integral = clip(integral, -p[INTEGRAL_MAX], p[INTEGRAL_MAX])
+    raw = (proportional + integral) * gain
+    out = limit_request(p, raw, previous, step_max)
+    winding = (integral - integral_last) * gain  # the integrator's push on the request
+    held = out != raw and (raw - out) * winding > 0.0
+    short = abs(previous - realized) > p[TOLERANCE] and (previous - realized) * winding > 0.0
+    if held or short:
+        integral = integral_last  # a limit or the allocation holds the output: do not wind further
+        raw = (proportional + integral) * gain
+        out = limit_request(p, raw, previous, step_max)
+    return r_lag, integral, out, drive, r_ref, r_lag, error, out
+
+
 class YawController:
     """Reference + PI: ``step(state, steer, v_x, yaw_rate, dt) → (state, output)``, no side effects."""
 
@@ -81,17 +185,11 @@ class YawController:
         self.vehicle = vehicle
         self.reference = reference
         self.control = control
-        self._gain = vehicle.delta_tw_per_yaw_moment  # ΔT_w per N·m of yaw moment (< 0)
-        self._integral_max = control.delta_tw_limit / abs(self._gain)
-        self._tolerance = 1e-6 * max(control.delta_tw_limit, 1.0)  # N·m: "the allocation fell short"
-        self._per_torque = 1.0 / (vehicle.wheel_radius * vehicle.mass)  # a_d per N·m of T_Σ
+        self.p = parameters(vehicle, reference, control)
 
     def yaw_rate_limit(self, v_x: float, drive: float = 0.0) -> float:
         """η·a_y,max/v_x with the drive using ``drive`` m/s² of the friction, the largest |r_ref| (∞ at rest)."""
-        if v_x <= 0.0:
-            return math.inf
-        p = self.reference
-        return p.adhesion_margin * self.vehicle.max_lateral_acceleration(p.road_mu, v_x, p.road_grade, drive) / v_x
+        return float(yaw_rate_limit(self.p, v_x, drive))
 
     def step(
         self,
@@ -108,41 +206,5 @@ class YawController:
         ``realized`` is the ΔT_w the allocation delivered for the last request (NaN: unknown), and
         ``drive_torque`` its T_Σ (N·m), the drive's use of the friction circle.
         """
-        if not (math.isfinite(steer) and math.isfinite(v_x) and math.isfinite(yaw_rate) and dt > 0.0):
-            r_ref = state.yaw_rate_lagged
-            return state, TvOutput(r_ref, r_ref, 0.0, state.delta_tw)
-        p = self.control
-        v = max(v_x, 0.0)
-        ref = self.reference
-        alpha = 1.0 - math.exp(-dt / ref.time_constant) if ref.time_constant > 0.0 else 1.0
-        r_lag = state.yaw_rate_lagged + alpha * (self.vehicle.steady_yaw_rate(v, steer) - state.yaw_rate_lagged)
-        a_d = abs(drive_torque) * self._per_torque if math.isfinite(drive_torque) else state.drive
-        beta = 1.0 - math.exp(-dt / ref.drive_time) if ref.drive_time > 0.0 else 1.0
-        drive = state.drive + beta * (a_d - state.drive)
-        cap = self.yaw_rate_limit(v, drive)
-        r_ref = clip(r_lag, -cap, cap)
-        error = r_ref - yaw_rate
-        step_max = p.delta_tw_rate * dt
-        previous = state.delta_tw
-        if v < p.min_speed:
-            out = clip(0.0, previous - step_max, previous + step_max)
-            return TvState(r_lag, 0.0, out, drive), TvOutput(r_ref, r_lag, error, out)
-        gain = self._gain
-        proportional = p.kp * error
-        integral = state.integral + p.ki * error * dt
-        integral = clip(integral, -self._integral_max, self._integral_max)
-        raw = (proportional + integral) * gain
-        out = self._limit(raw, previous, step_max)
-        winding = (integral - state.integral) * gain  # the integrator's push on the request
-        held = out != raw and (raw - out) * winding > 0.0
-        short = abs(previous - realized) > self._tolerance and (previous - realized) * winding > 0.0
-        if held or short:
-            integral = state.integral  # a limit or the allocation holds the output: do not wind further
-            raw = (proportional + integral) * gain
-            out = self._limit(raw, previous, step_max)
-        return TvState(r_lag, integral, out, drive), TvOutput(r_ref, r_lag, error, out)
-
-    def _limit(self, raw: float, previous: float, step_max: float) -> float:
-        limit = self.control.delta_tw_limit
-        amplitude = clip(raw, -limit, limit)
-        return clip(amplitude, previous - step_max, previous + step_max)
+        out = step(self.p, *state, steer, v_x, yaw_rate, dt, realized, drive_torque)
+        return TvState._make(out[:4]), TvOutput._make(out[4:])
