@@ -25,6 +25,7 @@ from typing import Any, TypeVar
 
 import numba
 from numba.core.caching import FunctionCache
+from numba.extending import register_jitable
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -49,6 +50,12 @@ class StampedCache(FunctionCache):
 
     def _index_key(self, sig: Any, codegen: Any) -> tuple[Any, ...]:
         return (*super()._index_key(sig, codegen), self.stamp)  # type: ignore[no-untyped-call]
+
+
+def jitable(fn: F) -> F:
+    """Let compiled code call the plain function ``fn`` (compiled inline where it is called)."""
+    register_jitable(fn)
+    return fn
 
 
 def stamped_njit(key: str) -> Callable[[F], F]:

@@ -25,20 +25,19 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba.extending import register_jitable
 from numpy.typing import NDArray
 
 from eaxle_model import envelope, friction, statics
 from eaxle_model.axle import AxleParams
 from eaxle_model.modes import Clutch, Mode
-from eaxle_plant.jitcache import stamp, stamped_njit
+from eaxle_plant.jitcache import jitable, stamp, stamped_njit
 from eaxle_tv import clip as clip_module
 
 #: The modules whose functions are compiled in here.
 COMPILED_IN = (envelope, friction, statics, clip_module)
 _compiled = stamped_njit(stamp(COMPILED_IN, ()))
 
-register_jitable(friction.mu_eq)
+jitable(friction.mu_eq)
 clip = _compiled(clip_module.clip)
 torque_limit = _compiled(envelope.torque_limit)
 slip_torque = _compiled(friction.slip_torque)

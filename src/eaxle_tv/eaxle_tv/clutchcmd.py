@@ -19,20 +19,19 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba.extending import register_jitable
 from numpy.typing import NDArray
 
 from eaxle_model import friction
 from eaxle_model.friction import ClutchParams
 from eaxle_model.modes import Clutch, Mode
 from eaxle_params.schema import schema, spec
-from eaxle_plant.jitcache import stamp, stamped_njit
+from eaxle_plant.jitcache import jitable, stamp, stamped_njit
 from eaxle_tv import clip as clip_module
 
 #: The modules whose functions are compiled in here.
 COMPILED_IN = (friction, clip_module)
 _compiled = stamped_njit(stamp(COMPILED_IN, ()))
-register_jitable(friction.mu_eq)
+jitable(friction.mu_eq)
 clip = _compiled(clip_module.clip)
 normal_force = _compiled(friction.normal_force)
 

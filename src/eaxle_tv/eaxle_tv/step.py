@@ -17,8 +17,12 @@
   :mod:`eaxle_tv.allocation` and :mod:`eaxle_tv.clutchcmd` define them; in Mode 2A
   the allocation's clutch torque is also bounded by the stick-slip guard (:mod:`eaxle_tv.stickguard`).
 
-Only ``solve_time`` reads a clock, and only when given one (``clock``): without it the result of
-a step depends on its inputs alone.
+The numeric part (everything but the mode queue and the stick-slip guard's lookup) is one
+compiled call, :func:`control_step`, whose state is a float64 vector (:data:`N_STATE` values);
+it calls the compiled functions the modules above define, so the arithmetic is written once.
+
+Only ``solve_time`` reads a clock, and only when given one (``clock``): the wall-clock time of the
+compiled call; without a clock the result of a step depends on its inputs alone.
 """
 
 from __future__ import annotations
@@ -80,7 +84,7 @@ class AllocatorConfig:
     stick_guard: StickGuardParams
     safe_torque_ramp: float = spec("N·m/s", "motor torque ramp to zero in MODE_SAFE, per motor", 1.0, 1.0e5)
     mode_timeout: float = spec("s", "no ModeState for this long counts as MODE_SAFE", 1.0e-3, 10.0)
-    report_solve_time: bool = spec("1", "publish the allocation's wall-clock time (opt-in; false: 0, identical bags)")
+    report_solve_time: bool = spec("1", "publish the control step's wall-clock time (opt-in; false: 0, identical bags)")
 
 
 class StepResult(NamedTuple):

@@ -219,7 +219,10 @@ def step(
     if not (p[ENABLED] != 0.0 and math.isfinite(v_x) and math.isfinite(yaw_rate) and dt > 0.0):
         lim_l = left[1] if left[2] else math.inf
         lim_r = right[1] if right[2] else math.inf
-        return (*left, *right, left[0] / sigma, right[0] / sigma, left[4], right[4], lim_l, lim_r)
+        return (
+            left[0], left[1], left[2], left[3], left[4], right[0], right[1], right[2], right[3], right[4],
+            left[0] / sigma, right[0] / sigma, left[4], right[4], lim_l, lim_r,
+        )  # fmt: skip
     turn = yaw_rate * p[HALF_TRACK]
     load = max(p[LOAD_STATIC] + p[LOAD_PER_ACCEL] * (a_x if math.isfinite(a_x) else 0.0), 1.0)
     u_l, i_l, on_l, w_l, f_l, lim_l, k_l = wheel_step(

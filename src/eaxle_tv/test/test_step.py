@@ -78,7 +78,7 @@ def test_only_a_given_clock_reaches_the_result() -> None:
     timed = ControlStep(P, 0, clock=lambda: float(next(ticks)))
     plain, again = ControlStep(P, 0), ControlStep(P, 0)
     r = timed.step(MS, **DRIVING)
-    assert r.solve_time == 1.0  # one tick of the given clock around the allocation
+    assert r.solve_time == 1.0  # one tick of the given clock around the compiled step
     a, b = plain.step(MS, **DRIVING), again.step(MS, **DRIVING)
     assert a == b and a.solve_time == 0.0
     assert r._replace(solve_time=0.0) == a  # the clock changes nothing else
