@@ -16,7 +16,6 @@ the bridge has no builder for is refused when the node starts.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -162,35 +161,36 @@ class BridgeNode:
             forced=bool(msg.forced),
         )
 
-    def fresh_command(self, now_ns: int) -> AxleCommand | None:
-        """The latest AxleCommand while fresh at ``now_ns``, else None (the safe setpoints)."""
-        command = self.command
-        fresh = command is not None and now_ns - self.command_ns <= self._command_timeout_ns
-        if not fresh and not self.safe:
+    def _safe_setpoints(self, safe: bool) -> None:
+        """Switch to the safe setpoints (no fresh AxleCommand: warned) or back to the commanded ones."""
+        if safe:
             self.host.logger.warning(f"no AxleCommand for {self.p.command_timeout:g} s: sending safe setpoints")
-        self.safe = not fresh
-        return command if fresh else None
-
-    @functools.cached_property
-    def _command_timeout_ns(self) -> float:
-        return self.p.command_timeout * 1e9
+        self.safe = safe
 
     # ---- bus ----------------------------------------------------------------------------------
     def _sender(self, frames: list[Entry]) -> Callable[[], None]:
-        """The timer callback sending ``frames`` (id, signal values, payload) in order, mirrored while subscribed."""
-        port_send, publish, host = self.port.send, self.pub_tx.publish, self.host
-        subscribed, header, frame = self.pub_tx.get_subscription_count, self._header, self._frame
+        """The timer callback sending ``frames`` (id, signal values, payload) in order, mirrored while subscribed.
+
+        The latest AxleCommand is used while fresh (``command_timeout``), else the safe setpoints.
+        """
+        now_ns, subscribed, publish = self.host.now_ns, self.pub_tx.get_subscription_count, self.pub_tx.publish
+        header, frame = self._header, self._frame
+        port_send = self.port.send if self.port.bus is not None else None  # no bus: nothing to send to
+        timeout = self.p.command_timeout * 1e9
 
         def send() -> None:
-            now = host.now_ns()
-            command = self.fresh_command(now)
-            mirror = subscribed() > 0  # can_msgs/Frame only for a subscriber or the recorder
+            now = now_ns()
+            command = self.command if now - self.command_ns <= timeout else None  # None: none yet, or stale
+            if (command is None) is not self.safe:
+                self._safe_setpoints(command is None)
+            stamp = header(now) if subscribed() > 0 else None  # can_msgs/Frame only for a subscriber or the recorder
             for frame_id, values, payload in frames:
                 data = payload(values(command))
-                port_send(frame_id, data)
-                if mirror:  # read-only data: a message is a value
+                if port_send is not None:
+                    port_send(frame_id, data)
+                if stamp is not None:  # read-only data: a message is a value
                     padded = np.frombuffer(data if len(data) == 8 else data.ljust(8, b"\0"), UINT8)
-                    publish(frame(header(now), (frame_id, False, False, False, len(data), padded)))
+                    publish(frame(stamp, (frame_id, False, False, False, len(data), padded)))
 
         return send
 

@@ -10,9 +10,14 @@ and a value is in range when it lies within ``[min − |scale|·1e-6, max + |sca
 tests prove it byte-exact against cantools over every signal's range, and against the C codec
 cantools generates.
 
-The send path (:meth:`FrameCodec.sender`) clamps, encodes and E2E-protects in the same generated
-function: the counter comes from an :class:`~eaxle_can.e2e.Profile2Protector`, and the Profile 2
-CRC is the xor of one table look-up per byte (:func:`eaxle_can.e2e.crc_tables`).
+The send path (:meth:`FrameCodec.sender`) clamps, encodes, E2E-protects and counts in one generated
+function, built for what a node sends every cycle: the counter comes from an
+:class:`~eaxle_can.e2e.Profile2Protector`; the values are rounded to raw integers by one ``struct``
+round trip of doubles (:data:`ROUNDER`: the same integers as ``round``, without a float → int
+conversion per signal); a 16-bit signal that fills two bytes is packed as one ``H`` field and adds
+its CRC contribution in one look-up by its raw value (:func:`eaxle_can.e2e.crc_word_table`), every
+other byte in one look-up by the byte (:func:`eaxle_can.e2e.crc_tables`); bytes no signal touches
+are struct pad bytes. The tests hold it byte for byte to cantools' encoder and Profile 2 CRC.
 
 Values are the frame's *data signals* (all but the E2E CRC and counter) in DBC start-bit order.
 """
@@ -27,14 +32,32 @@ from types import CodeType
 from typing import Any
 
 from eaxle_can.dbc import BusSpec, DbcError, FrameSpec, SignalSpec
-from eaxle_can.e2e import COUNTER_MASK, Profile2Protector, crc_tables
+from eaxle_can.e2e import COUNTER_MASK, Profile2Protector, crc_tables, crc_word_table
 
 #: cantools' range tolerance, in units of the signal's scale.
 RANGE_TOLERANCE = 1e-6
+#: 1.5·2^52. For a double |x| < 2^51, ``x + ROUNDER`` is exactly ROUNDER plus the integer nearest x,
+#: ties to even (IEEE round-to-nearest on the spacing 1 of doubles in [2^52, 2^53); ROUNDER is even),
+#: which is Python's ``round(x)``; the sum's low mantissa bits hold that integer in two's complement.
+ROUNDER = 6755399441055744.0
+#: struct codes reading the low 8, 16 or 32 bits of a little-endian double.
+_LOW_BITS = {8: "B7x", 16: "H6x", 32: "I4x"}
+#: Signals up to this length take their raw value from :data:`ROUNDER` (the rest: ``round``).
+_ROUNDED_MAX_LENGTH = 32
 
 
 class EncodeError(ValueError):
     """A value cannot be encoded: not a finite number inside the signal's range."""
+
+
+class SendCounts:
+    """What one frame's send path did: payloads built (``sent``) and values clamped into range (``clamped``)."""
+
+    __slots__ = ("clamped", "sent")
+
+    def __init__(self) -> None:
+        self.sent = 0
+        self.clamped = 0
 
 
 class RangeError(ValueError):
@@ -60,18 +83,22 @@ def _raw_bounds(s: SignalSpec, frame: str) -> tuple[int, int]:
     return lo, hi
 
 
-def _raw(s: SignalSpec, v: str) -> str:
-    """Python source of the raw value (0 ≤ raw < 2^length, two's complement) of physical value ``v``.
+def _is_bit(s: SignalSpec) -> bool:
+    """A 1-bit [0, 1] signal of scale 1: its raw value is ``v > 0.5``, which is ``round(v)`` in its range."""
+    return (s.length, s.signed, s.scale, s.offset, s.minimum, s.maximum) == (1, False, 1.0, 0.0, 0.0, 1.0)
 
-    cantools' rounding; a 1-bit [0, 1] signal of scale 1 is ``v > 0.5``, which is ``round(v)``
-    everywhere in its range. Offset 0 and scale 1 are left out: ``v - 0.0`` and ``v / 1.0`` are
-    ``v`` exactly.
-    """
-    if (s.length, s.signed, s.scale, s.offset, s.minimum, s.maximum) == (1, False, 1.0, 0.0, 0.0, 1.0):
-        return f"({v} > 0.5)"
+
+def _scaled(s: SignalSpec, v: str) -> str:
+    """Python source of ``(v − offset)/scale``; offset 0 and scale 1 left out (``v - 0.0``, ``v / 1.0`` are ``v``)."""
     x = v if s.offset == 0.0 else f"({v} - {s.offset!r})"
-    x = x if s.scale == 1.0 else f"{x} / {s.scale!r}"
-    return f"(round({x}) & {(1 << s.length) - 1})"
+    return x if s.scale == 1.0 else f"{x} / {s.scale!r}"
+
+
+def _raw(s: SignalSpec, v: str) -> str:
+    """Python source of the raw value (0 ≤ raw < 2^length, two's complement) of physical value ``v``: cantools' rounding."""
+    if _is_bit(s):
+        return f"({v} > 0.5)"
+    return f"(round({_scaled(s, v)}) & {(1 << s.length) - 1})"
 
 
 def _pieces(start: int, length: int, byte: int) -> tuple[int, int, int] | None:
@@ -93,6 +120,91 @@ def _byte(fields: Sequence[tuple[str, int, int]], byte: int) -> str:
             x = f"({x} & {(1 << bits) - 1})"
         parts.append(x if pos == 0 else f"{x} << {pos}")
     return " | ".join(parts) or "0"
+
+
+def _clamps(signals: Sequence[SignalSpec]) -> str:
+    """Python source clamping every ``v<i>`` into its signal's range (NaN: the value nearest zero), counting in ``changed``."""
+    return "".join(
+        f"        if not {s.minimum!r} <= v{i} <= {s.maximum!r}:\n"
+        f"            changed += 1\n"
+        f"            v{i} = {min(max(0.0, s.minimum), s.maximum)!r} if v{i} != v{i} else "
+        f"({s.minimum!r} if v{i} < {s.minimum!r} else {s.maximum!r})\n"
+        for i, s in enumerate(signals)
+    )
+
+
+def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
+    """Source of ``sender(values)`` (clamp and count, round, pack, E2E-protect) and the globals it needs.
+
+    Its globals besides those returned: ``P``, the frame's :class:`~eaxle_can.e2e.Profile2Protector`,
+    and ``S``, its :class:`SendCounts`.
+    """
+    signals = spec.data_signals
+    v = [f"v{i}" for i in range(len(signals))]
+    lines = [f"def sender(values):\n    {', '.join(v)}, = values\n" if signals else "def sender(values):\n"]
+    within = " and ".join(f"{s.minimum!r} <= {x} <= {s.maximum!r}" for s, x in zip(signals, v, strict=True))
+    if signals:
+        lines.append(f"    if not ({within}):\n        changed = 0\n{_clamps(signals)}        S.clamped += changed\n")
+    lines.append("    S.sent += 1\n")
+    env: dict[str, Any] = {}
+    # raw values: bits compared in place, the rest rounded by one struct round trip of doubles
+    raw: dict[int, str] = {}
+    rounded: list[tuple[int, str, str]] = []  # (signal, x + ROUNDER, low-bits code)
+    for i, s in enumerate(signals):
+        if _is_bit(s):
+            raw[i] = f"({v[i]} > 0.5)"
+        elif s.length <= _ROUNDED_MAX_LENGTH:
+            width = min(w for w in _LOW_BITS if w >= s.length)
+            rounded.append((i, f"{_scaled(s, v[i])} + {ROUNDER!r}", _LOW_BITS[width]))
+            raw[i] = f"r{i}" if width == s.length else f"(r{i} & {(1 << s.length) - 1})"
+        else:
+            raw[i] = f"r{i}"
+            lines.append(f"    r{i} = {_raw(s, v[i])}\n")
+    if rounded:
+        env["DOUBLES"] = struct.Struct(f"<{len(rounded)}d").pack
+        env["LOW"] = struct.Struct("<" + "".join(code for _, _, code in rounded)).unpack
+        targets = "".join(f"r{i}, " for i, _, _ in rounded)
+        lines.append(f"    {targets}= LOW(DOUBLES({', '.join(x for _, x, _ in rounded)}))\n")
+    fields = [(raw[i], s.start, s.length) for i, s in enumerate(signals)]
+    e2e = spec.e2e
+    tables = crc_tables(spec.dlc, e2e.data_id_list) if e2e is not None else ()
+    if e2e is not None:
+        fields.append(("c", 8, 4))  # the counter in bits 8–11; byte 0 is the CRC
+        lines.append(f"    c = (P.counter + 1) & {COUNTER_MASK}\n    P.counter = c\n")
+    header = 2 if e2e is not None else 0  # the E2E header's bytes: the CRC, the counter's
+    # a signal of 8 or 16 bits that fills its bytes (none of them the header's) is one struct field
+    whole = {s.start // 8: i for i, s in enumerate(signals) if s.start % 8 == 0 and s.length in (8, 16)}
+    whole = {j: i for j, i in whole.items() if j >= header}
+    codes, args, crc = ["<B" if e2e is not None else "<"], [], []
+    j = 1 if e2e is not None else 0  # after the CRC
+    while j < spec.dlc:
+        i = whole.get(j)
+        if i is not None:
+            word = signals[i].length == 16
+            codes.append("H" if word else "B")
+            args.append(raw[i])
+            if e2e is not None:
+                table = f"W{j}" if word else f"T{j}"
+                env[table] = crc_word_table(spec.dlc, j) if word else tables[j]
+                crc.append(f"{table}[{raw[i]}]")
+            j += 2 if word else 1
+            continue
+        byte = _byte(fields, j)
+        if byte == "0":
+            codes.append("x")  # a pad byte is zero, and adds nothing to the CRC (T[j][0] = 0)
+        else:
+            codes.append("B")
+            lines.append(f"    b{j} = {byte}\n")
+            args.append(f"b{j}")
+            if e2e is not None:
+                env[f"T{j}"] = tables[j]
+                crc.append(f"T{j}[b{j}]")
+        j += 1
+    if e2e is not None:
+        args.insert(0, " ^ ".join(crc))
+    env["SEND_PACK"] = struct.Struct("".join(codes)).pack
+    lines.append(f"    return SEND_PACK({', '.join(args)})\n")
+    return "".join(lines), env
 
 
 @functools.cache
@@ -128,25 +240,8 @@ class FrameCodec:
         raws = "".join(f"    r{i} = {_raw(s, x)}\n" for i, (s, x) in enumerate(zip(signals, v, strict=True)))
         fields = [(f"r{i}", s.start, s.length) for i, s in enumerate(signals)]
         data = [_byte(fields, j) for j in range(self.dlc)]
-        protected = [_byte([*fields, ("c", 8, 4)], j) for j in range(self.dlc)]  # the counter in bits 8–11
         in_range = " and ".join(f"{lo!r} <= {x} <= {hi!r}" for (lo, hi), x in zip(self.bounds, v, strict=True))
-        within = " and ".join(f"{s.minimum!r} <= {x} <= {s.maximum!r}" for s, x in zip(signals, v, strict=True))
-        clamp = "".join(
-            f"        if not {s.minimum!r} <= {x} <= {s.maximum!r}:\n"
-            f"            changed += 1\n"
-            f"            {x} = {min(max(0.0, s.minimum), s.maximum)!r} if {x} != {x} else "
-            f"({s.minimum!r} if {x} < {s.minimum!r} else {s.maximum!r})\n"
-            for s, x in zip(signals, v, strict=True)
-        )
-        if spec.e2e is None:
-            send = f"    return PACK({', '.join(data)}), changed\n"
-        else:
-            body = "".join(f"    b{j} = {protected[j]}\n" for j in range(1, self.dlc))
-            crc = " ^ ".join(f"T{j}[b{j}]" for j in range(1, self.dlc))
-            send = (
-                f"    c = (P.counter + 1) & {COUNTER_MASK}\n    P.counter = c\n{body}"
-                f"    return PACK({crc}, {', '.join(f'b{j}' for j in range(1, self.dlc))}), changed\n"
-            )
+        send_source, send_env = _send_path(spec)
         decoded = []
         for i, (s, (lo, hi)) in enumerate(zip(signals, raw_bounds, strict=True)):
             parts = []
@@ -168,9 +263,7 @@ class FrameCodec:
         self.source = (
             f"def encode(values):\n{unpack}    if not ({in_range or 'True'}):\n        raise out_of_range(values)\n"
             f"{raws}    return PACK({', '.join(data)})\n\n"
-            f"def sender(values):\n{unpack}    changed = 0\n"
-            f"    if not ({within or 'True'}):\n{clamp or '        pass'}\n"
-            f"{raws}{send}\n"
+            f"{send_source}\n"
             f"def decode(data, strict):\n    {unpacked}, = data\n{''.join(decoded)}    return ({phys})\n"
         )
         env: dict[str, Any] = {
@@ -179,8 +272,7 @@ class FrameCodec:
             "NAME": spec.name,
             "PACK": struct.Struct(f"{self.dlc}B").pack,
         }
-        if spec.e2e is not None:
-            env.update({f"T{j}": t for j, t in enumerate(crc_tables(self.dlc, spec.e2e.data_id_list)) if j})
+        env.update(send_env)
         self._env = env
         compiled = _compile(self.source, spec.name, env)
         self._encode: Callable[[Sequence[float]], bytes] = compiled["encode"]
@@ -219,17 +311,18 @@ class FrameCodec:
         """:meth:`decode` as a signal-name mapping."""
         return dict(zip(self.names, self.decode(data, strict), strict=True))
 
-    def sender(self, protector: Profile2Protector | None) -> Callable[[Sequence[float]], tuple[bytes, int]]:
-        """The send path in one function: ``values`` (exactly one per data signal) → (payload, values clamped).
+    def sender(self, protector: Profile2Protector | None, counts: SendCounts) -> Callable[[Sequence[float]], bytes]:
+        """The send path in one function: ``values`` (exactly one per data signal) → the payload.
 
         Values outside their DBC range are clamped into it (NaN to the value nearest zero) and
-        counted; with a ``protector`` (the frame's E2E Profile 2 sender state) the payload carries
-        the next counter and its CRC, as :meth:`~eaxle_can.e2e.Profile2Protector.protect` writes them.
+        counted in ``counts.clamped``, every payload in ``counts.sent``; with a ``protector`` (the
+        frame's E2E Profile 2 sender state) the payload carries the next counter and its CRC, as
+        :meth:`~eaxle_can.e2e.Profile2Protector.protect` writes them.
         """
         if (protector is None) != (self.spec.e2e is None):
             raise ValueError(f"{self.name}: a protector exactly when the DBC protects the frame")
-        send: Callable[[Sequence[float]], tuple[bytes, int]] = _compile(
-            self.source, self.name, {**self._env, "P": protector}
+        send: Callable[[Sequence[float]], bytes] = _compile(
+            self.source, self.name, {**self._env, "P": protector, "S": counts}
         )["sender"]
         return send
 

@@ -61,6 +61,21 @@ def profile2_crc(payload: bytes | bytearray, data_id: int) -> int:
 
 
 @functools.cache
+def _position_tables(length: int) -> tuple[tuple[int, ...], ...]:
+    """``T[i][b]``: what byte value ``b`` at position ``i`` ≥ 1 of a ``length``-byte frame adds to its CRC.
+
+    The CRC of that byte alone among zeros with zero start value and no final XOR; ``T[i][0]`` = 0.
+    ``T[0]`` is empty (byte 0 is the CRC).
+    """
+    zero = bytes(length)
+    base = profile2_crc(zero, 0)
+    tables: list[tuple[int, ...]] = [()]
+    for i in range(1, length):
+        tables.append(tuple(profile2_crc(zero[:i] + bytes([b]) + zero[i + 1 :], 0) ^ base for b in range(256)))
+    return tuple(tables)
+
+
+@functools.cache
 def crc_tables(length: int, data_id_list: tuple[int, ...]) -> tuple[tuple[int, ...], ...]:
     """The Profile 2 CRC of a ``length``-byte frame as one look-up per byte: xor of ``T[i][byte i]``, i ≥ 1.
 
@@ -69,14 +84,24 @@ def crc_tables(length: int, data_id_list: tuple[int, ...]) -> tuple[tuple[int, .
     with zero start value and no final XOR). ``T[1]`` also holds the all-zero frame's CRC with the
     data ID that the counter in its low nibble selects; ``T[0]`` is empty (byte 0 is the CRC).
     """
-    zero = bytes(length)
-    base = profile2_crc(zero, 0)
-    tables: list[tuple[int, ...]] = [()]
-    for i in range(1, length):
-        tables.append(tuple(profile2_crc(zero[:i] + bytes([b]) + zero[i + 1 :], 0) ^ base for b in range(256)))
-    by_counter = [profile2_crc(zero, d) for d in data_id_list]
+    tables = list(_position_tables(length))
+    by_counter = [profile2_crc(bytes(length), d) for d in data_id_list]
     tables[1] = tuple(t ^ by_counter[b & COUNTER_MASK] for b, t in enumerate(tables[1]))
     return tuple(tables)
+
+
+@functools.cache
+def crc_word_table(length: int, position: int) -> tuple[int, ...]:
+    """What a little-endian 16-bit word ``w`` at bytes ``position``, ``position + 1`` (≥ 2) adds to the CRC.
+
+    ``T[position][w & 0xFF] ^ T[position + 1][w >> 8]`` of :func:`crc_tables` in one look-up, for
+    the send path of a 16-bit signal that fills two bytes: its raw value is the index. The
+    contribution of bytes 2… does not depend on the data ID, so every frame of a length shares it.
+    """
+    if not 2 <= position < length - 1:
+        raise ValueError(f"a word at byte {position} of a {length}-byte frame is not in bytes 2…{length - 1}")
+    low, high = _position_tables(length)[position : position + 2]
+    return tuple(low[w & 0xFF] ^ high[w >> 8] for w in range(1 << 16))
 
 
 @dataclasses.dataclass(frozen=True)

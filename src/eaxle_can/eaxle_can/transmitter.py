@@ -5,7 +5,7 @@ from __future__ import annotations
 import operator
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
-from eaxle_can.codec import FrameCodec
+from eaxle_can.codec import FrameCodec, SendCounts
 from eaxle_can.dbc import BusSpec, DbcError, FrameSpec
 from eaxle_can.e2e import Profile2Protector
 
@@ -21,7 +21,7 @@ class _Slot:
             operator.itemgetter(*names) if len(names) > 1 else lambda m: tuple(m[n] for n in names)
         )
         self.protector = Profile2Protector(spec.e2e) if spec.e2e is not None else None
-        self.sent = 0
+        self.counts = SendCounts()
         self.build: Callable[[Mapping[str, float]], bytes] | None = None
         self.send: Callable[[Sequence[float]], bytes] | None = None  # values in DBC order
 
@@ -31,8 +31,11 @@ class Transmitter:
 
     def __init__(self, bus: BusSpec, nodes: Iterable[str]) -> None:
         self._slots = {f.name: _Slot(f) for n in nodes for f in bus.sent_by(n)}
-        #: values clamped into their DBC range (or NaN replaced) since the start
-        self.clamped = 0
+
+    @property
+    def clamped(self) -> int:
+        """Values clamped into their DBC range (or NaN replaced) since the start, every frame's."""
+        return sum(s.counts.clamped for s in self._slots.values())
 
     def frames(self) -> tuple[FrameSpec, ...]:
         """The frames this transmitter sends."""
@@ -40,7 +43,7 @@ class Transmitter:
 
     def sent(self, name: str) -> int:
         """How many payloads of frame ``name`` were built."""
-        return self._slots[name].sent
+        return self._slots[name].counts.sent
 
     def payload(self, name: str, signals: Mapping[str, float]) -> bytes:
         """The protected payload of frame ``name`` from its data-signal values (clamped into range)."""
@@ -75,20 +78,10 @@ class Transmitter:
         return lambda values: send(pick(values))
 
     def _send(self, slot: _Slot) -> Callable[[Sequence[float]], bytes]:
-        """Values in DBC order → the payload, clamped, counted and protected."""
-        if slot.send is not None:
-            return slot.send
-        send = slot.codec.sender(slot.protector)
-
-        def payload(values: Sequence[float]) -> bytes:
-            data, changed = send(values)
-            if changed:
-                self.clamped += changed
-            slot.sent += 1
-            return data
-
-        slot.send = payload
-        return payload
+        """Values in DBC order → the payload, clamped, counted and protected (the codec's send path)."""
+        if slot.send is None:
+            slot.send = slot.codec.sender(slot.protector, slot.counts)
+        return slot.send
 
     def _builder(self, slot: _Slot) -> Callable[[Mapping[str, float]], bytes]:
         values, send, size = slot.values, self._send(slot), slot.size

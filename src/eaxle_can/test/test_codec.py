@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from eaxle_can.codec import EncodeError, FrameCodec, RangeError, codecs
+from eaxle_can.codec import EncodeError, FrameCodec, RangeError, SendCounts, codecs
 from eaxle_can.dbc import COUNTER_SIGNAL, CRC_SIGNAL, BusSpec, DbcError
 from eaxle_can.e2e import Profile2Protector
 from eaxle_can.transmitter import Transmitter
@@ -164,15 +164,17 @@ def test_decode_strict_refuses_raw_values_outside_the_range(bus: BusSpec) -> Non
 
 
 def test_the_sender_clamps_into_range_and_counts(bus: BusSpec) -> None:
-    codec = FrameCodec(bus.frame("MotorSetpointsLeft"))
-    send = codec.sender(Profile2Protector(bus.frame("MotorSetpointsLeft").e2e))  # type: ignore[arg-type]
-    data, changed = send([1, 1, 1, 0, 30.0, math.nan, -21.0])
-    assert codec.decode(data) == (1, 1, 1, 0, 21.0, 0.0, -21.0) and changed == 2
-    clutch = FrameCodec(bus.frame("ClutchSetpoints"))
-    data, changed = clutch.sender(Profile2Protector(bus.frame("ClutchSetpoints").e2e))([0, 0, 1, 0, -5.0, 9000.0])  # type: ignore[arg-type]
-    assert (clutch.decode(data), changed) == ((0, 0, 1, 0, 0.0, 8000.0), 2)
+    codec, counts = FrameCodec(bus.frame("MotorSetpointsLeft")), SendCounts()
+    send = codec.sender(Profile2Protector(bus.frame("MotorSetpointsLeft").e2e), counts)  # type: ignore[arg-type]
+    data = send([1, 1, 1, 0, 30.0, math.nan, -21.0])
+    assert codec.decode(data) == (1, 1, 1, 0, 21.0, 0.0, -21.0) and (counts.sent, counts.clamped) == (1, 2)
+    clutch, clutch_counts = FrameCodec(bus.frame("ClutchSetpoints")), SendCounts()
+    protector = Profile2Protector(bus.frame("ClutchSetpoints").e2e)  # type: ignore[arg-type]
+    data = clutch.sender(protector, clutch_counts)([0, 0, 1, 0, -5.0, 9000.0])
+    assert (clutch.decode(data), clutch_counts.clamped) == ((0, 0, 1, 0, 0.0, 8000.0), 2)
     # within cantools' tolerance but outside [min, max]: clamped to the range end, and counted
-    assert send([1, 1, 1, 0, 21.0 + 1e-10, 21.0, -21.0])[1] == 1
+    send([1, 1, 1, 0, 21.0 + 1e-10, 21.0, -21.0])
+    assert (counts.sent, counts.clamped) == (2, 3)
 
 
 @settings(max_examples=300)
@@ -184,18 +186,19 @@ def test_the_sender_is_encode_then_protect(bus: BusSpec, data: st.DataObject) ->
     counter = data.draw(st.integers(0, 15))
     fast, reference = Profile2Protector(frame.e2e), Profile2Protector(frame.e2e)
     fast.counter = reference.counter = counter
-    send = codec.sender(fast)
+    counts = SendCounts()
+    send = codec.sender(fast, counts)
     for _ in range(3):
         values = data.draw(frame_values(frame, grid=False))
         payload = codec.encode(values)
         reference.protect(payload)
-        assert send(values) == (bytes(payload), 0)
-    assert fast.counter == reference.counter
+        assert send(values) == bytes(payload)
+    assert fast.counter == reference.counter and (counts.sent, counts.clamped) == (3, 0)
 
 
 def test_the_sender_takes_a_protector_exactly_for_protected_frames(bus: BusSpec) -> None:
     with pytest.raises(ValueError, match="a protector exactly when"):
-        FrameCodec(bus.frame("MotorSetpointsLeft")).sender(None)
+        FrameCodec(bus.frame("MotorSetpointsLeft")).sender(None, SendCounts())
 
 
 def test_codecs_cover_every_frame(bus: BusSpec) -> None:
