@@ -95,7 +95,10 @@ def _scaled(s: SignalSpec, v: str) -> str:
 
 
 def _raw(s: SignalSpec, v: str) -> str:
-    """Python source of the raw value (0 ≤ raw < 2^length, two's complement) of physical value ``v``: cantools' rounding."""
+    """Python source of the raw value (0 ≤ raw < 2^length, two's complement) of physical value ``v``.
+
+    cantools' rounding.
+    """
     if _is_bit(s):
         return f"({v} > 0.5)"
     return f"(round({_scaled(s, v)}) & {(1 << s.length) - 1})"
@@ -123,7 +126,7 @@ def _byte(fields: Sequence[tuple[str, int, int]], byte: int) -> str:
 
 
 def _clamps(signals: Sequence[SignalSpec]) -> str:
-    """Python source clamping every ``v<i>`` into its signal's range (NaN: the value nearest zero), counting in ``changed``."""
+    """Python source clamping each ``v<i>`` into its range (NaN: the value nearest zero), counted in ``changed``."""
     return "".join(
         f"        if not {s.minimum!r} <= v{i} <= {s.maximum!r}:\n"
         f"            changed += 1\n"
@@ -178,15 +181,15 @@ def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
     codes, args, crc = ["<B" if e2e is not None else "<"], [], []
     j = 1 if e2e is not None else 0  # after the CRC
     while j < spec.dlc:
-        i = whole.get(j)
-        if i is not None:
-            word = signals[i].length == 16
+        if j in whole:
+            field = whole[j]
+            word = signals[field].length == 16
             codes.append("H" if word else "B")
-            args.append(raw[i])
+            args.append(raw[field])
             if e2e is not None:
                 table = f"W{j}" if word else f"T{j}"
                 env[table] = crc_word_table(spec.dlc, j) if word else tables[j]
-                crc.append(f"{table}[{raw[i]}]")
+                crc.append(f"{table}[{raw[field]}]")
             j += 2 if word else 1
             continue
         byte = _byte(fields, j)

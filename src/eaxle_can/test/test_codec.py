@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import struct
 from typing import Any
 
 import cantools.autosar
@@ -10,12 +11,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from eaxle_can.codec import EncodeError, FrameCodec, RangeError, SendCounts, codecs
-from eaxle_can.dbc import COUNTER_SIGNAL, CRC_SIGNAL, BusSpec, DbcError
+from eaxle_can.codec import ROUNDER, EncodeError, FrameCodec, RangeError, SendCounts, codecs
+from eaxle_can.dbc import COUNTER_SIGNAL, CRC_SIGNAL, BusSpec, DbcError, SignalSpec
 from eaxle_can.e2e import Profile2Protector
 from eaxle_can.transmitter import Transmitter
 
-from .strategies import frame_values
+from .strategies import frame_values, send_values
 
 # Golden frames: the first frame each sender transmits (E2E counter 1). Bytes 1–7 follow by hand from
 # the DBC layout and scaling (noted per frame); byte 0 is the Profile 2 CRC over bytes 1–7 and data ID
@@ -194,6 +195,55 @@ def test_the_sender_is_encode_then_protect(bus: BusSpec, data: st.DataObject) ->
         reference.protect(payload)
         assert send(values) == bytes(payload)
     assert fast.counter == reference.counter and (counts.sent, counts.clamped) == (3, 0)
+
+
+@settings(max_examples=2000)
+@given(
+    st.one_of(
+        st.floats(-(2.0**31), 2.0**31),
+        st.integers(-(2**31), 2**31).map(lambda k: k + 0.5),  # exact ties
+        st.integers(-(2**20), 2**20).map(lambda k: math.nextafter(k + 0.5, math.inf)),
+        st.integers(-(2**20), 2**20).map(lambda k: math.nextafter(k + 0.5, -math.inf)),
+    )
+)
+def test_the_rounder_gives_round_in_the_low_bits(x: float) -> None:
+    """``x + ROUNDER`` read as a double's low 32 bits is ``round(x)`` (ties to even), two's complement."""
+    (low,) = struct.unpack("<I4x", struct.pack("<d", x + ROUNDER))
+    assert low == round(x) & 0xFFFFFFFF
+
+
+def _clamped(value: float, s: SignalSpec) -> float:
+    """The send path's rule (``README.md``, the bridge node): into [min, max], NaN to the value nearest zero."""
+    if math.isnan(value):
+        return min(max(0.0, s.minimum), s.maximum)
+    return min(max(value, s.minimum), s.maximum)
+
+
+@settings(max_examples=1000)
+@given(data=st.data())
+def test_the_send_path_is_byte_exact_with_cantools_and_its_profile2_crc(
+    db: Any, bus: BusSpec, data: st.DataObject
+) -> None:
+    """The compiled send path against cantools alone: limits, scaling, rounding (ties), clamping, counter and CRC."""
+    frame = data.draw(st.sampled_from(bus.frames))
+    assert frame.e2e is not None
+    codec, counts, protector = FrameCodec(frame), SendCounts(), Profile2Protector(frame.e2e)
+    protector.counter = data.draw(st.integers(0, 15))
+    send = codec.sender(protector, counts)
+    for sent in range(1, 4):
+        values = data.draw(send_values(frame))
+        before = counts.clamped
+        payload = send(values)
+        signals = frame.data_signals
+        inside = [_clamped(v, s) for v, s in zip(values, signals, strict=True)]
+        named = dict(zip(codec.names, inside, strict=True))
+        counter = protector.counter
+        unprotected = _cantools_signals(db, frame.name, named, counter=counter)
+        crc = cantools.autosar.compute_profile2_crc(unprotected, frame.e2e.data_id_list[counter])
+        assert crc is not None
+        assert payload == _cantools_signals(db, frame.name, named, crc=crc, counter=counter)
+        clamped = sum(not s.minimum <= v <= s.maximum for v, s in zip(values, signals, strict=True))
+        assert (counts.sent, counts.clamped - before) == (sent, clamped)
 
 
 def test_the_sender_takes_a_protector_exactly_for_protected_frames(bus: BusSpec) -> None:

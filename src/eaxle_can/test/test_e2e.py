@@ -20,6 +20,7 @@ from eaxle_can.e2e import (
     Profile2Protector,
     crc8h2f,
     crc_tables,
+    crc_word_table,
     profile2_crc,
 )
 
@@ -121,6 +122,25 @@ def test_the_crc_tables_give_the_profile2_crc_one_look_up_per_byte(payload: byte
     tables = crc_tables(len(payload), ids)
     crc = functools.reduce(operator.xor, (tables[i][b] for i, b in enumerate(payload) if i), 0)
     assert crc == profile2_crc(payload, ids[payload[1] & 0x0F])
+
+
+@given(
+    st.integers(4, 8).flatmap(lambda n: st.tuples(st.binary(min_size=n, max_size=n), st.integers(2, n - 2))),
+    st.lists(data_ids, min_size=16, max_size=16).map(tuple),
+)
+def test_a_word_table_gives_two_bytes_crc_contribution_in_one_look_up(
+    frame: tuple[bytes, int], ids: tuple[int, ...]
+) -> None:
+    payload, at = frame
+    tables, words = crc_tables(len(payload), ids), crc_word_table(len(payload), at)
+    rest = functools.reduce(operator.xor, (tables[i][b] for i, b in enumerate(payload) if i and i not in (at, at + 1)))
+    assert rest ^ words[payload[at] | payload[at + 1] << 8] == profile2_crc(payload, ids[payload[1] & 0x0F])
+
+
+@pytest.mark.parametrize("at", [0, 1, 7])
+def test_a_word_table_lies_after_the_e2e_header_inside_the_frame(at: int) -> None:
+    with pytest.raises(ValueError, match="is not in bytes 2"):
+        crc_word_table(8, at)
 
 
 CONFIG = Profile2Config(data_id_list=tuple(range(0x10, 0x20)), max_delta_counter_init=1, sync_counter_init=2)
