@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -56,10 +56,15 @@ UINT8 = np.dtype(np.uint8)
 FRAME_FIELDS = ("id", "is_rtr", "is_extended", "is_error", "dlc", "data")
 #: Most frames read from the bus in one poll (a flooding bus cannot starve the node's other timers).
 POLL_LIMIT = 1000
+#: Most calls one send timer's schedule spans (the least common multiple of its frames' cycles).
+MAX_SCHEDULE = 1000
 #: A frame's signal values from the fresh AxleCommand (None: none fresh, the safe setpoints).
 Values = Callable[[AxleCommand | None], tuple[float, ...]]
-#: One frame a send timer sends: its CAN ID, its signal values, its payload from them (protected, counted).
-Entry = tuple[int, Values, Callable[[tuple[float, ...]], bytes]]
+#: One frame a send timer sends: its CAN ID, its signal values, its payload from them (protected, counted),
+#: and the same bookkeeping without the payload (a cycle nobody takes it: no bus, nobody on CAN_TX).
+Entry = tuple[int, Values, Callable[[tuple[float, ...]], bytes], Callable[[tuple[float, ...]], None]]
+#: What each call of a send timer sends: call n the frames of ``schedule[n % len(schedule)]``.
+Schedule = tuple[tuple[Entry, ...], ...]
 
 
 @schema
@@ -101,7 +106,7 @@ class BridgeNode:
         AXLE_CMD.subscribe(host, self.on_command)
         MODE.subscribe(host, self.on_mode)
         builders = self.builders()
-        cycles: list[tuple[float, list[Entry]]] = []
+        entries: list[tuple[int, Entry]] = []  # (cycle time in ns, entry), in DBC order
         for frame in self.tx.frames():
             if frame.name not in builders:
                 raise DbcError(
@@ -109,13 +114,10 @@ class BridgeNode:
                     f"(it builds {', '.join(builders)})"
                 )
             names, values = builders[frame.name]
-            entry = (frame.frame_id, values, self.tx.sender(frame.name, names))
-            if cycles and cycles[-1][0] == frame.cycle_time:
-                cycles[-1][1].append(entry)  # one timer for DBC neighbours of one cycle time: the same order
-            else:
-                cycles.append((frame.cycle_time, [entry]))
-        for cycle_time, frames in cycles:
-            host.create_timer(cycle_time, self._sender(frames))
+            entry = (frame.frame_id, values, self.tx.sender(frame.name, names), self.tx.skipper(frame.name, names))
+            entries.append((round(frame.cycle_time * 1e9), entry))
+        for period_ns, schedule in schedules(entries):
+            host.create_timer(period_ns / 1e9, self._sender(schedule))
         if self.rx is not None:
             host.create_timer(bus_params.poll_period, self.poll)
         host.create_timer(self.p.diagnostics_period, self.publish_diagnostics)
@@ -168,23 +170,35 @@ class BridgeNode:
         self.safe = safe
 
     # ---- bus ----------------------------------------------------------------------------------
-    def _sender(self, frames: list[Entry]) -> Callable[[], None]:
-        """The timer callback sending ``frames`` (id, signal values, payload) in order, mirrored while subscribed.
+    def _sender(self, schedule: Schedule) -> Callable[[], None]:
+        """The timer callback sending the frames due (id, values, payload) in order, mirrored while subscribed.
 
-        The latest AxleCommand is used while fresh (``command_timeout``), else the safe setpoints.
+        Its n-th call sends ``schedule[n % len(schedule)]``, with the latest AxleCommand while it is
+        fresh (``command_timeout``), else the safe setpoints. Without a bus and without a subscriber
+        the payloads go nowhere and are not built: each frame's values are still clamped and counted
+        and its E2E counter steps on, so that the diagnostics and every frame built later are what
+        they would have been.
         """
         now_ns, subscribed, publish = self.host.now_ns, self.pub_tx.get_subscription_count, self.pub_tx.publish
         header, frame = self._header, self._frame
         port_send = self.port.send if self.port.bus is not None else None  # no bus: nothing to send to
         timeout = self.p.command_timeout * 1e9
+        calls = 0
 
         def send() -> None:
+            nonlocal calls
+            calls += 1
+            frames = schedule[calls % len(schedule)]
             now = now_ns()
             command = self.command if now - self.command_ns <= timeout else None  # None: none yet, or stale
             if (command is None) is not self.safe:
                 self._safe_setpoints(command is None)
             stamp = header(now) if subscribed() > 0 else None  # can_msgs/Frame only for a subscriber or the recorder
-            for frame_id, values, payload in frames:
+            if stamp is None and port_send is None:
+                for _, values, _, skip in frames:
+                    skip(values(command))
+                return
+            for frame_id, values, payload, _ in frames:
                 data = payload(values(command))
                 if port_send is not None:
                     port_send(frame_id, data)
@@ -256,6 +270,28 @@ class BridgeNode:
     def close(self) -> None:
         """Shut the bus down."""
         self.port.close()
+
+
+def schedules(entries: Sequence[tuple[int, Entry]]) -> list[tuple[int, Schedule]]:
+    """The send timers of frames with cycle times in ns, in DBC order: (period in ns, what each call sends).
+
+    One timer at the shortest cycle time sends every frame whose cycle time is a multiple of it, each
+    frame at the calls its cycle divides, in DBC order (while the schedule stays within
+    :data:`MAX_SCHEDULE` calls); any other frame has a timer of its own. The frames of an instant go
+    out in DBC order either way, at their cycle times from the start.
+    """
+    base = min((cycle for cycle, _ in entries), default=0)
+    shared: list[tuple[int, Entry]] = []
+    alone: list[tuple[int, Schedule]] = []
+    length = 1
+    for cycle, entry in entries:
+        if cycle % base == 0 and math.lcm(length, cycle // base) <= MAX_SCHEDULE:
+            length = math.lcm(length, cycle // base)
+            shared.append((cycle // base, entry))
+        else:
+            alone.append((cycle, ((entry,),)))
+    schedule = tuple(tuple(e for every, e in shared if n % every == 0) for n in range(length))
+    return [(base, schedule), *alone] if shared else alone
 
 
 def not_measured() -> dict[str, Any]:

@@ -137,18 +137,23 @@ def _clamps(signals: Sequence[SignalSpec]) -> str:
 
 
 def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
-    """Source of ``sender(values)`` (clamp and count, round, pack, E2E-protect) and the globals it needs.
+    """Source of ``sender(values)`` and ``skip(values)`` and the globals they need.
 
-    Its globals besides those returned: ``P``, the frame's :class:`~eaxle_can.e2e.Profile2Protector`,
+    ``sender`` clamps and counts, rounds, packs and E2E-protects; ``skip`` does the bookkeeping of
+    a payload nobody takes: the same clamp and payload counts and counter step, no payload. Their
+    globals besides those returned: ``P``, the frame's :class:`~eaxle_can.e2e.Profile2Protector`,
     and ``S``, its :class:`SendCounts`.
     """
     signals = spec.data_signals
     v = [f"v{i}" for i in range(len(signals))]
-    lines = [f"def sender(values):\n    {', '.join(v)}, = values\n" if signals else "def sender(values):\n"]
+    lines = [f"    {', '.join(v)}, = values\n" if signals else ""]
     within = " and ".join(f"{s.minimum!r} <= {x} <= {s.maximum!r}" for s, x in zip(signals, v, strict=True))
     if signals:
         lines.append(f"    if not ({within}):\n        changed = 0\n{_clamps(signals)}        S.clamped += changed\n")
     lines.append("    S.sent += 1\n")
+    step = f"    P.counter = (P.counter + 1) & {COUNTER_MASK}\n" if spec.e2e is not None else ""
+    skip = ["def skip(values):\n", *lines, step]
+    lines.insert(0, "def sender(values):\n")
     env: dict[str, Any] = {}
     # raw values: bits compared in place, the rest rounded by one struct round trip of doubles
     raw: dict[int, str] = {}
@@ -206,8 +211,8 @@ def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
     if e2e is not None:
         args.insert(0, " ^ ".join(crc))
     env["SEND_PACK"] = struct.Struct("".join(codes)).pack
-    lines.append(f"    return SEND_PACK({', '.join(args)})\n")
-    return "".join(lines), env
+    lines.append(f"    return SEND_PACK({', '.join(args)})\n\n")
+    return "".join(lines + skip), env
 
 
 @functools.cache
@@ -322,12 +327,20 @@ class FrameCodec:
         frame's E2E Profile 2 sender state) the payload carries the next counter and its CRC, as
         :meth:`~eaxle_can.e2e.Profile2Protector.protect` writes them.
         """
+        return self._send_path(protector, counts)["sender"]  # type: ignore[no-any-return]
+
+    def skipper(self, protector: Profile2Protector | None, counts: SendCounts) -> Callable[[Sequence[float]], None]:
+        """What :meth:`sender` does to ``counts`` and ``protector`` for ``values``, without the payload.
+
+        For a payload nobody takes: the frames sent afterwards, and the counts, are what they
+        would have been had it been built.
+        """
+        return self._send_path(protector, counts)["skip"]  # type: ignore[no-any-return]
+
+    def _send_path(self, protector: Profile2Protector | None, counts: SendCounts) -> dict[str, Any]:
         if (protector is None) != (self.spec.e2e is None):
             raise ValueError(f"{self.name}: a protector exactly when the DBC protects the frame")
-        send: Callable[[Sequence[float]], bytes] = _compile(
-            self.source, self.name, {**self._env, "P": protector, "S": counts}
-        )["sender"]
-        return send
+        return _compile(self.source, self.name, {**self._env, "P": protector, "S": counts})
 
 
 def codecs(bus: BusSpec) -> dict[str, FrameCodec]:

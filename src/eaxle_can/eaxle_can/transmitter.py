@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import operator
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import TypeVar
 
 from eaxle_can.codec import FrameCodec, SendCounts
 from eaxle_can.dbc import BusSpec, DbcError, FrameSpec
 from eaxle_can.e2e import Profile2Protector
+
+T = TypeVar("T")
 
 
 class _Slot:
@@ -24,6 +27,7 @@ class _Slot:
         self.counts = SendCounts()
         self.build: Callable[[Mapping[str, float]], bytes] | None = None
         self.send: Callable[[Sequence[float]], bytes] | None = None  # values in DBC order
+        self.skip: Callable[[Sequence[float]], None] | None = None
 
 
 class Transmitter:
@@ -63,6 +67,23 @@ class Transmitter:
         once, in any order; else :class:`~eaxle_can.dbc.DbcError`), then each call takes a tuple.
         """
         slot = self._slots[name]
+        return self._in_order(slot, names, self._send(slot))
+
+    def skipper(self, name: str, names: Sequence[str]) -> Callable[[Sequence[float]], None]:
+        """:meth:`sender` for a cycle in which nobody takes the payload: its counts and E2E counter, no payload.
+
+        The frames built afterwards and :attr:`clamped`, :meth:`sent` are what they would have been.
+        """
+        slot = self._slots[name]
+        if slot.skip is None:
+            slot.skip = slot.codec.skipper(slot.protector, slot.counts)
+        return self._in_order(slot, names, slot.skip)
+
+    @staticmethod
+    def _in_order(
+        slot: _Slot, names: Sequence[str], fn: Callable[[Sequence[float]], T]
+    ) -> Callable[[Sequence[float]], T]:
+        """``fn`` (values in DBC order) for values in the order of ``names``, checked to be the frame's data signals."""
         if sorted(names) != sorted(slot.codec.names):
             wrong = {
                 "missing": [n for n in slot.codec.names if n not in names],
@@ -70,12 +91,11 @@ class Transmitter:
                 "repeated": sorted({n for n in names if list(names).count(n) > 1}),
             }
             what = "; ".join(f"{k} {', '.join(v)}" for k, v in wrong.items() if v)
-            raise DbcError(f"{name} has the data signals {', '.join(slot.codec.names)}: {what}")
-        send = self._send(slot)
+            raise DbcError(f"{slot.spec.name} has the data signals {', '.join(slot.codec.names)}: {what}")
         if tuple(names) == slot.codec.names:
-            return send
+            return fn
         pick = operator.itemgetter(*(list(names).index(n) for n in slot.codec.names))
-        return lambda values: send(pick(values))
+        return lambda values: fn(pick(values))
 
     def _send(self, slot: _Slot) -> Callable[[Sequence[float]], bytes]:
         """Values in DBC order → the payload, clamped, counted and protected (the codec's send path)."""

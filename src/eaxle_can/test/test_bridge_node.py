@@ -6,7 +6,7 @@ import itertools
 import math
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import can
 import pytest
@@ -59,6 +59,22 @@ class Commander:
 
 class StoppingCommander(Commander):
     STOP = 0.1
+
+
+class OutOfRangeCommander(Commander):
+    """Commands outside the signals' ranges (clamped and counted by the bridge), varying every 1 ms."""
+
+    def tick(self) -> None:
+        n = self.host.now_ns() // 1_000_000
+        self.pub.publish(
+            self.pub.msg_type(
+                header=self.host.types.header(self.host.now_ns()),
+                motor_torque_left=30.0 if n % 3 == 0 else n % 17 * 0.0625,
+                motor_torque_right=math.nan if n % 5 == 0 else -(n % 11) * 0.125,
+                clutch_normal_force_c1=9000.0 if n % 7 == 0 else 100.0 * (n % 13),
+                clutch_lock_c1=n % 2 == 0,
+            )
+        )
 
 
 @pytest.fixture
@@ -172,6 +188,41 @@ def test_no_bus_only_mirrors(make_graph: Any, bus: BusSpec) -> None:
     assert len(tx) == sum(round(0.1 / f.cycle_time) for f in bus.sent_by(BRIDGE_NODE))
     assert rx == []
     assert [s.name for s in diagnostics[-1].status] == [BUS] and diagnostics[-1].status[0].level == OK
+
+
+def _frames(messages: list[Any]) -> list[tuple[int, int, bytes]]:
+    return [(m.header.stamp.sec * 10**9 + m.header.stamp.nanosec, m.id, bytes(m.data)) for m in messages]
+
+
+def test_without_bus_or_subscriber_the_frames_run_on_unbuilt(make_graph: Any, bus: BusSpec) -> None:
+    """No bus, nobody on CAN_TX: no payload is built, yet counters and counts run on as if it were."""
+    runs = []
+    for late in (False, True):
+        g = make_graph(**{"bridge.interface": "none"})
+        g.add(OutOfRangeCommander)
+        g.add(BridgeNode)
+        diagnostics = g.collect(DIAGNOSTICS.name, DiagnosticArray)
+        tx = [] if late else g.collect(CAN_TX.name)
+        g.run(until=0.1)
+        if late:
+            assert g.topics[CAN_TX.name].published == 0
+            tx = g.collect(CAN_TX.name)
+        g.run(until=0.2)
+        runs.append((_frames(tx), [values(statuses(d)[BUS]) for d in diagnostics]))
+    (always, always_diagnostics), (later, later_diagnostics) = runs
+    assert later == [f for f in always if f[0] > 100_000_000] and len(later) == len(always) // 2
+    assert later_diagnostics == always_diagnostics
+    assert int(later_diagnostics[-1]["clamped_values"]) > 100  # clamping was counted unmirrored too
+
+
+def test_one_timer_sends_every_frame_whose_cycle_is_a_multiple_of_the_shortest() -> None:
+    a, b, c, d = (cast(Any, (frame_id,)) for frame_id in range(4))  # entries pass through untouched
+    out = bridge_node.schedules([(1_000_000, a), (10_000_000, b), (5_000_000, c), (3_500_000, d)])
+    (period, schedule), *alone = out
+    assert period == 1_000_000 and len(schedule) == 10
+    for n in range(30):  # each frame on the calls its cycle divides, in DBC order
+        assert schedule[n % 10] == tuple(e for e, every in ((a, 1), (b, 10), (c, 5)) if n % every == 0)
+    assert alone == [(3_500_000, ((d,),))]
 
 
 def test_missing_ecus_time_out(make_graph: Any, bus: BusSpec) -> None:
