@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import operator
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import TypeVar
 
-from eaxle_can.codec import FrameCodec
+from eaxle_can.codec import FrameCodec, SendCounts
 from eaxle_can.dbc import BusSpec, DbcError, FrameSpec
 from eaxle_can.e2e import Profile2Protector
+
+T = TypeVar("T")
 
 
 class _Slot:
@@ -21,9 +24,10 @@ class _Slot:
             operator.itemgetter(*names) if len(names) > 1 else lambda m: tuple(m[n] for n in names)
         )
         self.protector = Profile2Protector(spec.e2e) if spec.e2e is not None else None
-        self.sent = 0
+        self.counts = SendCounts()
         self.build: Callable[[Mapping[str, float]], bytes] | None = None
         self.send: Callable[[Sequence[float]], bytes] | None = None  # values in DBC order
+        self.skip: Callable[[Sequence[float]], None] | None = None
 
 
 class Transmitter:
@@ -31,8 +35,11 @@ class Transmitter:
 
     def __init__(self, bus: BusSpec, nodes: Iterable[str]) -> None:
         self._slots = {f.name: _Slot(f) for n in nodes for f in bus.sent_by(n)}
-        #: values clamped into their DBC range (or NaN replaced) since the start
-        self.clamped = 0
+
+    @property
+    def clamped(self) -> int:
+        """Values clamped into their DBC range (or NaN replaced) since the start, every frame's."""
+        return sum(s.counts.clamped for s in self._slots.values())
 
     def frames(self) -> tuple[FrameSpec, ...]:
         """The frames this transmitter sends."""
@@ -40,7 +47,7 @@ class Transmitter:
 
     def sent(self, name: str) -> int:
         """How many payloads of frame ``name`` were built."""
-        return self._slots[name].sent
+        return self._slots[name].counts.sent
 
     def payload(self, name: str, signals: Mapping[str, float]) -> bytes:
         """The protected payload of frame ``name`` from its data-signal values (clamped into range)."""
@@ -60,6 +67,23 @@ class Transmitter:
         once, in any order; else :class:`~eaxle_can.dbc.DbcError`), then each call takes a tuple.
         """
         slot = self._slots[name]
+        return self._in_order(slot, names, self._send(slot))
+
+    def skipper(self, name: str, names: Sequence[str]) -> Callable[[Sequence[float]], None]:
+        """:meth:`sender` for a cycle in which nobody takes the payload: its counts and E2E counter, no payload.
+
+        The frames built afterwards and :attr:`clamped`, :meth:`sent` are what they would have been.
+        """
+        slot = self._slots[name]
+        if slot.skip is None:
+            slot.skip = slot.codec.skipper(slot.protector, slot.counts)
+        return self._in_order(slot, names, slot.skip)
+
+    @staticmethod
+    def _in_order(
+        slot: _Slot, names: Sequence[str], fn: Callable[[Sequence[float]], T]
+    ) -> Callable[[Sequence[float]], T]:
+        """``fn`` (values in DBC order) for values in the order of ``names``, checked to be the frame's data signals."""
         if sorted(names) != sorted(slot.codec.names):
             wrong = {
                 "missing": [n for n in slot.codec.names if n not in names],
@@ -67,28 +91,17 @@ class Transmitter:
                 "repeated": sorted({n for n in names if list(names).count(n) > 1}),
             }
             what = "; ".join(f"{k} {', '.join(v)}" for k, v in wrong.items() if v)
-            raise DbcError(f"{name} has the data signals {', '.join(slot.codec.names)}: {what}")
-        send = self._send(slot)
+            raise DbcError(f"{slot.spec.name} has the data signals {', '.join(slot.codec.names)}: {what}")
         if tuple(names) == slot.codec.names:
-            return send
+            return fn
         pick = operator.itemgetter(*(list(names).index(n) for n in slot.codec.names))
-        return lambda values: send(pick(values))
+        return lambda values: fn(pick(values))
 
     def _send(self, slot: _Slot) -> Callable[[Sequence[float]], bytes]:
-        """Values in DBC order → the payload, clamped, counted and protected."""
-        if slot.send is not None:
-            return slot.send
-        send = slot.codec.sender(slot.protector)
-
-        def payload(values: Sequence[float]) -> bytes:
-            data, changed = send(values)
-            if changed:
-                self.clamped += changed
-            slot.sent += 1
-            return data
-
-        slot.send = payload
-        return payload
+        """Values in DBC order → the payload, clamped, counted and protected (the codec's send path)."""
+        if slot.send is None:
+            slot.send = slot.codec.sender(slot.protector, slot.counts)
+        return slot.send
 
     def _builder(self, slot: _Slot) -> Callable[[Mapping[str, float]], bytes]:
         values, send, size = slot.values, self._send(slot), slot.size
