@@ -24,3 +24,23 @@ grid:
     - "29,150,105,60,20,109,115"   #                                            2.100   11.460
     - "34,150,115,60,20,85,96"     #                                            2.300   11.460
     - "23,140,105,60,18,81,61"     #                                            2.500   11.460
+# The maps `eaxle analyze --sweep DIR` puts in its report, over each tooth set's lambda.
+report:
+  - title: "Scenario I escape-time ratio t_e(Mode 1) / t_e(Mode 2B) over λ"
+    x: design.lambda
+    metric: escape.escape_time
+    ratio: 1/2B
+    claims:
+      - {threshold: ">= 1.8", says: "the paper's 0.43 / 0.19 s = 2.3×, within 20 %"}
+  - title: "Scenario II yaw-rate error ratio |e_r|(Mode 1) / |e_r|(Mode 2A) over λ"
+    x: design.lambda
+    metric: window.yaw_rate_error_mean_abs_deg_s
+    ratio: 1/2A
+    claims:
+      - {threshold: ">= 5", says: "Mode 2A cuts the mean yaw-rate error at least 5×"}
+  - title: "Scenario II ΔT_w gain, mean ΔT_w of Mode 2A / Mode 1, over λ"
+    x: design.lambda
+    metric: window.delta_tw_mean
+    ratio: 2A/1
+    claims:
+      - {threshold: "> 1.3", says: "Mode 2A realizes more than 1.3× the differential torque (paper: 1.41)"}

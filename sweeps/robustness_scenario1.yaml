@@ -14,3 +14,14 @@ grid:
   sim.scenario.mu[0,2]: {linspace: [2.0, 3.6, 5]}   # μ of the left (high-μ) front and rear tires
   sim.vehicle.mass: {linspace: [225.0, 325.0, 5]}   # kg, with driver (the controller keeps its 275 kg model)
   sim.scenario.escape_speed: [1.0, 1.5, 2.0]        # m/s, v_e of the escape time (stop at 3 m/s)
+# The map `eaxle analyze --sweep DIR` puts in its report (each cell the mean over v_e), with the
+# claims judged on every one of the 75 pairs of points.
+report:
+  - title: "Scenario I escape-time ratio t_e(Mode 1) / t_e(Mode 2B) over μ_high × vehicle mass"
+    x: sim.scenario.mu[0,2]
+    y: sim.vehicle.mass
+    metric: escape.escape_time
+    ratio: 1/2B
+    claims:
+      - {threshold: ">= 1", says: "Mode 2B escapes no later than Mode 1"}
+      - {threshold: ">= 1.8", says: "the paper's 0.43 / 0.19 s = 2.3×, within 20 %"}

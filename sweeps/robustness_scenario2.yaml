@@ -23,3 +23,20 @@ sample:
     sim.scenario.steer_amplitude: [0.0785, 0.0960]    # rad, δ_f 4.5–5.5°
     axle.motor.p_max: [31500.0, 38500.0]              # W, ±10 % of the motors' 35 kW peak (every node)
     allocator.yaw_control.kp: [800.0, 1200.0]         # N·m/(rad/s), ±20 % of the shipped 1000
+# The maps `eaxle analyze --sweep DIR` puts in its report, with the paper's two Scenario II claims
+# judged on every pair of points (Mode 1 and Mode 2A at the same parameters).
+report:
+  - title: "Scenario II yaw-rate error ratio |e_r|(Mode 1) / |e_r|(Mode 2A) over η × grade"
+    x: allocator.reference.adhesion_margin
+    y: sim.scenario.grade
+    metric: window.yaw_rate_error_mean_abs_deg_s
+    ratio: 1/2A
+    claims:
+      - {threshold: ">= 5", says: "Mode 2A cuts the mean yaw-rate error at least 5× (paper: 2.93 → 0.08 deg/s)"}
+  - title: "Scenario II ΔT_w gain, mean ΔT_w of Mode 2A / Mode 1, over η × grade"
+    x: allocator.reference.adhesion_margin
+    y: sim.scenario.grade
+    metric: window.delta_tw_mean
+    ratio: 2A/1
+    claims:
+      - {threshold: "> 1.3", says: "Mode 2A realizes more than 1.3× the differential torque (paper: 1.41)"}

@@ -10,3 +10,12 @@ clutch: C1
 duration: 0.5
 grid:
   sim.vehicle.mass: [260.0, 290.0]
+# The maps `eaxle analyze --sweep DIR` puts in its report, with the claims judged on every point.
+report:
+  - title: "Scenario I escape-time ratio t_e(Mode 1) / t_e(Mode 2B) over the vehicle mass"
+    x: sim.vehicle.mass
+    metric: escape.escape_time
+    ratio: 1/2B
+    claims:
+      - {threshold: ">= 1", says: "Mode 2B escapes no later than Mode 1"}
+      - {threshold: ">= 1.8", says: "the paper's 0.43 / 0.19 s = 2.3×, within 20 %"}

@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from eaxle_analysis.bagread import BagError
 from eaxle_analysis.export import document
@@ -108,12 +109,11 @@ class Evaluation:
         """Why some runs' metrics cover their evaluation window only in part (empty when none does)."""
         return [reason for r in self.results for reason in r.partial]
 
-    def write_metrics(self, path: Path) -> Path:
-        """Write ``metrics.json`` (every run's metrics, the paper comparison, the errors)."""
-        path.write_text(
-            json.dumps(document(self.results, self.comparison, self.errors, self.partial), indent=2, allow_nan=False)
-            + "\n"
-        )
+    def write_metrics(self, path: Path, extra: Mapping[str, Any] | None = None) -> Path:
+        """Write ``metrics.json`` (every run's metrics, the paper comparison, the errors; ``extra``: further
+        top-level keys)."""
+        doc = document(self.results, self.comparison, self.errors, self.partial, extra)
+        path.write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
         return path
 
 
@@ -147,12 +147,16 @@ def analyze(
     baseline: str | Path | None = None,
     progress: RunProgress | None = None,
     torsional: bool = True,
+    sections: Sequence[Section] = (),
+    extra: Mapping[str, Any] | None = None,
 ) -> Analysis:
     """Analyse the runs at ``paths`` (bag folders or .mcap files) and write metrics, figures and report to ``out``.
 
     ``baseline``: as for :func:`evaluate_runs`. ``torsional``: add the design's torsional modes and the
     stick-slip maps with the runs' 2A points (:mod:`eaxle_analysis.modal_report`, figures under
-    ``OUT/figures/modal/``).
+    ``OUT/figures/modal/``). ``sections``: further report sections made by the caller (after the
+    torsional one; e.g. a sweep's robustness maps, figures under ``OUT/figures/``), ``extra``: further
+    top-level keys of ``metrics.json`` (their numbers).
     """
     ev = evaluate_runs(paths, baseline, progress)
     results, rows, errors = ev.results, ev.comparison, ev.errors
@@ -160,17 +164,17 @@ def analyze(
     out_dir.mkdir(parents=True, exist_ok=True)
     by_scenario = groups(results)
     plots = {key: tuple(group_figures(key, group, out_dir / "figures")) for key, group in by_scenario.items()}
-    metrics_path = ev.write_metrics(out_dir / "metrics.json")
-    sections: list[Section] = []
+    metrics_path = ev.write_metrics(out_dir / "metrics.json", extra)
+    made: list[Section] = []
     text = ""
     if torsional:
         read = [r.path for r in results if r.run is not None]
         modal = torsional_section(read, ev.axle, out_dir / "figures" / "modal", source=ev.axle_source)
-        sections.append(modal.section)
+        made.append(modal.section)
         text = modal.text
     report_path = out_dir / "report.html"
     report_path.write_text(
-        render_html(results, rows, plots, by_scenario, errors, ev.partial, sections), encoding="utf-8"
+        render_html(results, rows, plots, by_scenario, errors, ev.partial, [*made, *sections]), encoding="utf-8"
     )
     return Analysis(
         results=tuple(results),
@@ -182,5 +186,5 @@ def analyze(
         summary=summary_text(results, rows),
         partial=tuple(ev.partial),
         torsional=text,
-        torsional_plots=tuple(p for section in sections for p in section.plots),
+        torsional_plots=tuple(p for section in made for p in section.plots),
     )

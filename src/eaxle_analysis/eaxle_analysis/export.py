@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from eaxle_analysis.paper import ComparisonRow, case_of
@@ -86,13 +86,19 @@ def comparison_json(rows: Sequence[ComparisonRow]) -> list[dict[str, Any]]:
 
 
 def document(
-    results: Sequence[RunResult], rows: Sequence[ComparisonRow], errors: Sequence[str], partial: Sequence[str] = ()
+    results: Sequence[RunResult],
+    rows: Sequence[ComparisonRow],
+    errors: Sequence[str],
+    partial: Sequence[str] = (),
+    extra: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The whole ``metrics.json`` document (``partial``: why some metrics cover part of their window only)."""
+    """The whole ``metrics.json`` document (``partial``: why some metrics cover part of their window only;
+    ``extra``: further top-level keys, e.g. ``robustness``, as plain JSON)."""
     return {
         "format": FORMAT,
         "runs": [run_json(r) for r in results],
         "comparison": comparison_json(rows),
         "errors": list(errors),
         "partial": list(partial),
+        **{k: plain(v) for k, v in (extra or {}).items()},
     }

@@ -9,6 +9,7 @@ from typing import Any, TextIO
 
 from eaxle_analysis.analyze import Analysis, analyze
 from eaxle_bringup.errors import UserError, writing
+from eaxle_sweep.robustness import FIGURES, robustness
 
 
 def add_parser(sub: Any) -> None:
@@ -25,12 +26,23 @@ def add_parser(sub: Any) -> None:
             "torsional modes per clutch configuration, Bode and Campbell plots and the Mode 2A stick-slip "
             "maps with the runs' 2A points (OUT/figures/modal/, as eaxle modal). Writes OUT/metrics.json, "
             "OUT/report.html (self-contained, figures embedded) and OUT/figures/*.png, and prints a "
-            "summary beside the paper's numbers. Exits 1 when an input is bad (results stay partial) or when a "
-            "run covers its evaluation window only in part (a cut or short run: its metrics are marked partial) "
-            "unless --accept-partial."
+            "summary beside the paper's numbers. With --sweep DIR (eaxle sweep's results folders) the report "
+            "gets a Robustness section per sweep: the maps its spec's report: block declares (a metric or a "
+            "mode ratio such as the escape-time ratio Mode 1 / 2B over μ_high × mass) as PNGs under "
+            "OUT/figures/robustness/, and per claim (a threshold such as ≥ 1.8) one verdict line with the "
+            'share of points where it holds, also printed and in metrics.json under "robustness". '
+            "Exits 1 when an input is bad (results stay partial) or when a run covers its evaluation window "
+            "only in part (a cut or short run: its metrics are marked partial) unless --accept-partial; 2 for "
+            "a bad option or a sweep folder that cannot give its maps."
         ),
     )
-    p.add_argument("runs", nargs="+", type=Path, metavar="RUN", help="bag folder or .mcap file (two or more overlay)")
+    p.add_argument(
+        "runs",
+        nargs="*",
+        type=Path,
+        metavar="RUN",
+        help="bag folder or .mcap file (two or more overlay); none needed with --sweep",
+    )
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="where to write the report")
     p.add_argument(
         "--baseline",
@@ -47,6 +59,15 @@ def add_parser(sub: Any) -> None:
         "--no-modal",
         action="store_true",
         help="leave out the torsional modes and stick-slip maps (≈ 20 s of computation)",
+    )
+    p.add_argument(
+        "--sweep",
+        action="append",
+        default=[],
+        type=Path,
+        metavar="DIR",
+        help="a results folder of eaxle sweep SPEC --out DIR: its spec's maps and claims in a Robustness "
+        "section (repeatable; src/eaxle_sweep/README.md, 'Maps in the analysis report')",
     )
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(handler=run)
@@ -75,10 +96,18 @@ def run(args: argparse.Namespace) -> int:
     """Analyse the runs; 0 when every input was sound and every window whole (or partial ones accepted), else 1."""
     if args.out.exists() and not args.out.is_dir():
         raise UserError(f"--out {args.out} exists and is not a directory; give a new or existing folder")
+    if not args.runs and not args.sweep:
+        raise UserError("give a RUN (a bag folder or .mcap file) or --sweep DIR")
     progress = None if args.quiet else _Progress(sys.stderr)
     with writing(args.out):
-        result = analyze(args.runs, args.out, baseline=args.baseline, progress=progress, torsional=not args.no_modal)
+        sweeps = robustness(args.sweep, args.out)  # a sweep folder that cannot give its maps stops here
+        extra = {"robustness": [s.as_json(args.out) for s in sweeps]} if sweeps else None
+        result = analyze(args.runs, args.out, baseline=args.baseline, progress=progress, torsional=not args.no_modal,
+                         sections=[s.section() for s in sweeps], extra=extra)  # fmt: skip
     print(result.summary)
+    for s in sweeps:
+        print(f"\nRobustness of {s.name} ({s.folder}; maps in {args.out / FIGURES}):")
+        print("\n".join(f"  {line}" for line in s.lines()))
     if result.torsional:
         print(f"\nTorsional modes and the stick-slip boundary (figures in {args.out / 'figures' / 'modal'}):\n")
         print(result.torsional)

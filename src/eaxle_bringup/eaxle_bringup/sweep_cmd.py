@@ -233,6 +233,7 @@ def sweep_command(args: argparse.Namespace) -> int:
             "modes": list(s.modes),
             "points": len(points),
             "version": runner.version(),
+            "report": [m.as_json() for m in s.report],  # the maps eaxle analyze --sweep DIR draws
         }
     )
     print(f"eaxle sweep {s.name}: {len(points)} point(s), {done} already finished in {args.out}", file=sys.stderr)

@@ -314,6 +314,10 @@ ROWS = [
     bad("analyze {bag} --out {full}/a --quiet", "{full}/a", "No space left on device"),
     bad("analyze {tmp}/missing --out {tmp}/a --quiet --baseline {tmp}/missing", "missing", status=1),
     bad("analyze {bag}", "--out"),
+    bad("analyze --out {tmp}/a --quiet", "give a RUN", "--sweep DIR"),
+    bad("analyze {bag} --sweep {tmp}/missing --out {tmp}/a --quiet", "--sweep {tmp}/missing", "no sweep results here"),
+    bad("analyze --sweep {empty_dir} --out {tmp}/a --quiet", "--sweep {empty_dir}", "no sweep results here"),
+    bad("analyze --sweep {file} --out {tmp}/a --quiet", "--sweep {file}", "Not a directory"),
     # ---- eaxle bag info|recover ---------------------------------------------------------------
     bad("bag info {tmp}/missing", "missing", "no such file"),
     bad("bag info {file}", "{file}", "not a bag"),

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -13,9 +14,11 @@ from pathlib import Path
 from typing import Any
 
 import pyarrow as pa
+import pyarrow.compute as pc
 import pytest
 
 from eaxle_analysis.analyze import evaluate_runs
+from eaxle_analysis.report import html_text
 from eaxle_bringup.cli import main
 from eaxle_bringup.errors import EXIT_TERMINATED
 from eaxle_runtime import bagmeta
@@ -35,9 +38,9 @@ def rows(table: pa.Table) -> list[dict[str, Any]]:
 
 @pytest.fixture(scope="module")
 def smoke2(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The smoke sweep on a LocalCluster of two worker processes."""
+    """The smoke sweep on a LocalCluster of two worker processes (its bags kept)."""
     out = tmp_path_factory.mktemp("smoke2")
-    assert main(["sweep", str(SMOKE), "--out", str(out), "--workers", "2"]) == 0
+    assert main(["sweep", str(SMOKE), "--out", str(out), "--workers", "2", "--keep-bags"]) == 0
     return out
 
 
@@ -214,6 +217,57 @@ def test_plot_draws_the_smoke_sweep(smoke2: Path, tmp_path: Path, capsys: pytest
     assert "figure: " in out and (tmp_path / "report.html").exists()
     assert main(["sweep", "plot", str(tmp_path / "nothing")]) == 2
     assert "no sweep results here" in capsys.readouterr().err
+
+
+def _ratios(table: pa.Table, axis: str, metric: str, a: str, b: str) -> list[float]:
+    """metric(mode a) / metric(mode b) of the ok points equal but for their mode, straight from the rows."""
+    ok = table.filter(pc.equal(table["status"], "ok"))
+    sides = [ok.filter(pc.equal(ok["mode"], m)).select([axis, metric]).rename_columns([axis, m]) for m in (a, b)]
+    pairs = sides[0].join(sides[1], axis)
+    return [float(x) for x in pc.divide(pairs[a], pairs[b]).to_pylist()]
+
+
+def test_analyze_puts_the_sweeps_maps_and_verdicts_in_the_report(
+    smoke2: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bags = sorted(str(p) for p in (smoke2 / "bags").glob("*/bag"))  # the sweep's own runs, beside its map
+    assert len(bags) == 4
+    out = tmp_path / "analysis"
+    assert main(["analyze", *bags, "--sweep", str(smoke2), "--out", str(out), "--no-modal", "--quiet"]) == 0
+    stdout = capsys.readouterr().out
+    ratios = _ratios(read(smoke2), "sim.vehicle.mass", "escape.escape_time", "1", "2B")
+    assert len(ratios) == 2 and all(r > 1.8 for r in ratios)  # paper §5.1: 2B escapes ≈ 2.3× sooner
+    (sweep,) = json.loads((out / "metrics.json").read_text())["robustness"]
+    assert (sweep["name"], sweep["ok"], sweep["failed"]) == ("smoke", 4, 0)
+    (m,) = sweep["maps"]
+    (series,) = m["series"]
+    assert (series["min"], series["max"]) == (pytest.approx(min(ratios)), pytest.approx(max(ratios)))
+    html = (out / "report.html").read_text()
+    assert "<h2>Robustness: smoke</h2>" in html and "<h2>Comparison with the paper</h2>" in html
+    figure = out / m["figure"]
+    assert figure.parent == out / "figures" / "robustness" / "smoke" and figure.stat().st_size > 10_000
+    assert f"{figure.name}</figcaption>" in html and html.count('<img alt="') > 1  # the map and the runs' figures
+    for verdict, (op, threshold) in zip(series["verdicts"], ((">=", 1.0), (">=", 1.8)), strict=True):
+        holds = sum(1 for r in ratios if r >= threshold)
+        assert (verdict["op"], verdict["threshold"], verdict["holds"], verdict["points"]) == (op, threshold, holds, 2)
+        assert verdict["share"] == pytest.approx(holds / len(ratios))
+        line = next(x for x in stdout.splitlines() if f": ≥ {threshold:g} (" in x)
+        assert f"({holds} of 2 points)" in line and f"values {min(ratios):.3g}–{max(ratios):.3g}" in line
+        assert html_text(line.strip()) in html
+
+
+def test_analyze_refuses_a_sweep_folder_whose_spec_declares_no_maps(
+    smoke2: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = tmp_path / "old"
+    folder.mkdir()
+    shutil.copy(smoke2 / "results.parquet", folder)
+    info = json.loads((smoke2 / "sweep.json").read_text())
+    (folder / "sweep.json").write_text(json.dumps({k: v for k, v in info.items() if k != "report"}))
+    assert main(["analyze", "--sweep", str(folder), "--out", str(tmp_path / "a"), "--no-modal", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith(f"eaxle analyze: error: --sweep {folder}: its spec ")
+    assert "declares no maps; add a report: block" in err
 
 
 def test_options_of_the_other_form_are_refused(capsys: pytest.CaptureFixture[str]) -> None:

@@ -107,6 +107,12 @@ def _value(x: Any) -> float:
     return float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else math.nan
 
 
+def _mean(values: Sequence[float]) -> float:
+    """The mean of the finite ``values``; NaN (without numpy's warning) when there is none."""
+    finite = [v for v in values if math.isfinite(v)]
+    return sum(finite) / len(finite) if finite else math.nan
+
+
 def _ratio_rows(rows: Rows, metric: str, ratio: tuple[str, str]) -> dict[str, list[tuple[int, float]]]:
     """(row of the A point, metric(A)/metric(B)) per scenario, pairing points equal but for the mode."""
     cols = rows.columns
@@ -125,16 +131,16 @@ def _ratio_rows(rows: Rows, metric: str, ratio: tuple[str, str]) -> dict[str, li
     out: dict[str, list[tuple[int, float]]] = {}
     for group, modes in by.items():
         if a in modes and b in modes:
-            den = float(np.nanmean(modes[b]))
-            value = float(np.nanmean(modes[a])) / den if den else math.nan
+            den = _mean(modes[b])
+            value = _mean(modes[a]) / den if den else math.nan
             out.setdefault(f"{group[0]}, {a}/{b}", []).append((first[group], value))
     if not out:
         raise PlotError(f"--ratio {a}/{b}: no point has both modes with the same parameters")
     return out
 
 
-def _groups(rows: Rows, metric: str, ratio: tuple[str, str] | None) -> dict[str, list[tuple[int, float]]]:
-    """(row index, value) per series: a scenario and mode, or a scenario's mode ratio."""
+def series(rows: Rows, metric: str, ratio: tuple[str, str] | None) -> dict[str, list[tuple[int, float]]]:
+    """(row index, value) per series: a scenario and mode, or a scenario's mode ratio (the row of its mode A point)."""
     if ratio is not None:
         return _ratio_rows(rows, metric, ratio)
     cols = rows.columns
@@ -176,9 +182,12 @@ def _others(rows: Rows, used: Sequence[str]) -> str:
     return f"\n(mean over {', '.join(rest)})" if rest else ""
 
 
-def figure_lines(rows: Rows, x: str, metric: str, ratio: tuple[str, str] | None, path: Path) -> Plot:
-    """``metric`` (or its mode ratio) over axis ``x``: a line per series, the operating point marked."""
-    groups = _groups(rows, metric, ratio)
+def figure_lines(
+    rows: Rows, x: str, metric: str, ratio: tuple[str, str] | None, path: Path, levels: Sequence[float] = ()
+) -> Plot:
+    """``metric`` (or its mode ratio) over axis ``x``: a line per series, the operating point marked, a
+    dotted line at each of ``levels`` (a claim's threshold)."""
+    groups = series(rows, metric, ratio)
     xs, labels = _numeric(rows.columns[x])
     title = _title(metric, ratio) + f"\nover {x}" + _others(rows, [x])
     fig, (ax,) = figure_grid(1, 1, title, height=4.2)
@@ -192,14 +201,19 @@ def figure_lines(rows: Rows, x: str, metric: str, ratio: tuple[str, str] | None,
         means = [float(np.nanmean(py[px == u])) if np.isfinite(py[px == u]).any() else math.nan for u in uniq]
         ax.plot(uniq, means, "o-", label=label)
     _mark_x(ax, rows, x, labels)
+    for level in levels:
+        ax.axhline(level, color="0.3", ls=":", lw=1.2, label=f"threshold {level:g}")
     _ticks(ax, labels, "x")
     ax.set(xlabel=x, ylabel=_title(metric, ratio))
     return save_plot(fig, path, title)
 
 
-def figure_heatmap(rows: Rows, x: str, y: str, metric: str, ratio: tuple[str, str] | None, path: Path) -> Plot:
-    """``metric`` (or its mode ratio) over axes ``x`` × ``y``: a heatmap per series, the operating point marked."""
-    groups = _groups(rows, metric, ratio)
+def figure_heatmap(
+    rows: Rows, x: str, y: str, metric: str, ratio: tuple[str, str] | None, path: Path, levels: Sequence[float] = ()
+) -> Plot:
+    """``metric`` (or its mode ratio) over axes ``x`` × ``y``: a heatmap per series, the operating point
+    marked, the contour of each of ``levels`` (a claim's threshold) through the cells' values."""
+    groups = series(rows, metric, ratio)
     xs, xlabels = _numeric(rows.columns[x])
     ys, ylabels = _numeric(rows.columns[y])
     title = _title(metric, ratio) + f"\nover {x} × {y}" + _others(rows, [x, y])
@@ -230,6 +244,7 @@ def figure_heatmap(rows: Rows, x: str, y: str, metric: str, ratio: tuple[str, st
                         light = art.norm(grid[j, k]) > 0.6  # viridis turns yellow: dark text there
                         ax.text(xx, yy, f"{grid[j, k]:.3g}", ha="center", va="center", fontsize="x-small",
                                 color="k" if light else "w")  # fmt: skip
+            _contours(ax, ux, uy, grid, levels)
         fig.colorbar(art, ax=ax, label=_title(metric, ratio))
         mx = _position(x0, xlabels)
         my = _position(y0, ylabels)
@@ -240,6 +255,16 @@ def figure_heatmap(rows: Rows, x: str, y: str, metric: str, ratio: tuple[str, st
         _ticks(ax, ylabels, "y")
         ax.set(title=label, xlabel=x, ylabel=y)
     return save_plot(fig, path, title)
+
+
+def _contours(ax: Axes, ux: np.ndarray, uy: np.ndarray, grid: np.ndarray, levels: Sequence[float]) -> None:
+    """The lines where the cell values cross each of ``levels`` (those inside the values' range)."""
+    finite = grid[np.isfinite(grid)]
+    inside = sorted(v for v in levels if finite.size and finite.min() < v < finite.max())
+    if not inside or len(ux) < 2 or len(uy) < 2:
+        return
+    lines = ax.contour(ux, uy, grid, levels=inside, colors="r", linewidths=1.5, linestyles="--")
+    ax.clabel(lines, fmt=lambda v: f"{v:g}", fontsize="small")
 
 
 def _edges(centres: np.ndarray) -> np.ndarray:
@@ -269,6 +294,38 @@ def parse_ratio(text: str | None) -> tuple[str, str] | None:
     return a.strip(), b.strip()
 
 
+def figure(
+    rows: Rows,
+    x: str,
+    y: str | None,
+    metric: str,
+    ratio: tuple[str, str] | None,
+    out: Path,
+    levels: Sequence[float] = (),
+) -> Plot:
+    """``metric`` (or its mode ratio) over ``x`` (lines) or ``x`` × ``y`` (heatmaps), as ``out/<what>.png``."""
+    what = f"{metric}{'_ratio_' + ratio[0] + '_' + ratio[1] if ratio else ''}_over_{x}{'_' + y if y else ''}"
+    path = out / f"{file_slug(what)}.png"
+    if y is not None:
+        return figure_heatmap(rows, x, y, metric, ratio, path, levels)
+    return figure_lines(rows, x, metric, ratio, path, levels)
+
+
+def drawn_axes(rows: Rows, x: str | None, y: str | None) -> tuple[str, str | None]:
+    """The columns along x and y: the spec's first (and second) axis when none is given, a tooth set over its λ."""
+    if y is not None and x is None:
+        raise PlotError("--y needs --x")
+    if x is None:
+        if not rows.axes:
+            raise PlotError("the sweep has no axes; give --x design.lambda or another column")
+        x = rows.axes[0]
+        y = rows.axes[1] if len(rows.axes) > 1 else None
+    x = rows.axis(x, "--x")
+    if x == "axle.teeth" and "design.lambda" in rows.columns:
+        x = "design.lambda"  # tooth sets are drawn over their λ
+    return x, rows.axis(y, "--y") if y is not None else None
+
+
 @dataclasses.dataclass(frozen=True)
 class Page:
     """What :func:`plot_sweep` wrote."""
@@ -290,26 +347,11 @@ def plot_sweep(
     rows = Rows.of(table, sweep)
     if not len(rows):
         raise PlotError("no finished point with status ok to plot")
-    if y is not None and x is None:
-        raise PlotError("--y needs --x")
-    axes = list(rows.axes)
-    if x is None:
-        if not axes:
-            raise PlotError("the sweep has no axes; give --x design.lambda or another column")
-        x = axes[0]
-        y = axes[1] if len(axes) > 1 else None
-    x = rows.axis(x, "--x")
-    if x == "axle.teeth" and "design.lambda" in rows.columns:
-        x = "design.lambda"  # tooth sets are drawn over their λ
-    y = rows.axis(y, "--y") if y is not None else None
+    x, y = drawn_axes(rows, x, y)
     names = [rows.metric(m) for m in metrics] or rows.default_metrics() or rows.metric_names()[:1]
     pair = parse_ratio(ratio)
     out.mkdir(parents=True, exist_ok=True)
-    plots = []
-    for m in names:
-        stem = file_slug(f"{m}{'_ratio_' + pair[0] + '_' + pair[1] if pair else ''}_over_{x}{'_' + y if y else ''}")
-        path = out / f"{stem}.png"
-        plots.append(figure_heatmap(rows, x, y, m, pair, path) if y else figure_lines(rows, x, m, pair, path))
+    plots = [figure(rows, x, y, m, pair, out) for m in names]
     html = out / "report.html"
     html.write_text(render_html(table, sweep, plots, [x, *([y] if y else []), *names]), encoding="utf-8")
     return Page(tuple(plots), html)

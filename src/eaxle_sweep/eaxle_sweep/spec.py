@@ -12,6 +12,9 @@ A spec names the scenario(s), the mode(s) and clutch, fixed parameters and the a
       sim.vehicle.mass: [250.0, 275.0, 300.0]
       sim.scenario.mu[0,2]: {linspace: [2.8, 3.6, 5]}
     sample: {method: lhs, count: 16, seed: 1, ranges: {allocator.yaw_control.kp: [600.0, 1400.0]}}
+    report:                       # the maps `eaxle analyze --sweep DIR` draws, and the claims judged on them
+      - {x: sim.scenario.mu[0,2], y: sim.vehicle.mass, metric: escape.escape_time, ratio: 1/2B,
+         claims: [{threshold: ">= 1.8", says: "the paper's 2.3x within 20 %"}]}
 
 Parameter names are the ``NODE.PARAM`` of ``eaxle run --set``; ``axle.PARAM`` sets the axle design
 of every node (the ``/**`` entry of a ROS 2 parameter file), ``axle.teeth`` a whole tooth set;
@@ -27,6 +30,7 @@ import dataclasses
 import difflib
 import itertools
 import math
+import operator
 import re
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
@@ -36,6 +40,7 @@ import numpy as np
 import yaml
 from scipy.stats import qmc
 
+from eaxle_analysis.metrics import ClutchMetrics, EnvelopeMetrics, EscapeMetrics, WindowMetrics
 from eaxle_model.axle import PREFIX, load_axle
 from eaxle_model.gears import GearError, ToothSet
 from eaxle_model.modes import Clutch, Mode
@@ -56,7 +61,22 @@ RESERVED = {"supervisor.forced_mode": "modes", "supervisor.forced_clutch": "clut
 SAMPLE_METHODS = ("lhs", "random")
 #: sampled values keep this many significant digits (readable tables, stable keys)
 SAMPLE_DIGITS = 6
-_KEYS = ("name", "description", "scenarios", "modes", "clutch", "duration", "via_can", "set", "grid", "sample")
+_KEYS = ("name", "description", "scenarios", "modes", "clutch", "duration", "via_can", "set", "grid", "sample",
+         "report")  # fmt: skip
+#: the columns of a point's axle design a map can be drawn over besides the spec's axes (eqs. 6–10)
+DESIGN_COLUMNS = ("design.lambda", "design.i_w")
+#: the metric columns of a row (eaxle_sweep.rows) by group: GROUP.FIELD, clutch.C1.FIELD, clutch.C2.FIELD
+METRIC_FIELDS = {
+    "escape": EscapeMetrics,
+    "window": WindowMetrics,
+    "envelope": EnvelopeMetrics,
+    **{f"clutch.{c}": ClutchMetrics for c in ("C1", "C2")},
+}
+_MAP_KEYS = ("title", "x", "y", "metric", "ratio", "claims")
+_CLAIM = re.compile(r"^\s*(?P<op>>=|<=|>|<|≥|≤)\s*(?P<value>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*$")
+_OPS = {"≥": ">=", "≤": "<="}
+_SIGNS = {v: k for k, v in _OPS.items()}
+_COMPARE = {">=": operator.ge, ">": operator.gt, "<=": operator.le, "<": operator.lt}
 _NAME = re.compile(r"^(?P<node>[A-Za-z_]\w*)\.(?P<param>[A-Za-z_][\w.]*?)(?:\[(?P<index>\d+(?:\s*,\s*\d+)*)\])?$")
 
 
@@ -86,6 +106,47 @@ class Sample:
 
 
 @dataclasses.dataclass(frozen=True)
+class Claim:
+    """A claim judged on every point of a map: ``value OP threshold`` (``>= 1.8``), and what it says."""
+
+    op: str  # >=, >, <=, <
+    threshold: float
+    says: str = ""
+
+    @property
+    def text(self) -> str:
+        """``≥ 1.8``."""
+        return f"{_SIGNS.get(self.op, self.op)} {self.threshold:g}"
+
+    def holds(self, value: float) -> bool:
+        """Whether ``value`` meets the claim (never for NaN)."""
+        return bool(_COMPARE[self.op](value, self.threshold))
+
+
+@dataclasses.dataclass(frozen=True)
+class Map:
+    """A map of the sweep's report (``report:``): a metric, or its mode ratio, over one or two axes."""
+
+    title: str
+    x: str
+    y: str | None
+    metric: str  # a row column: escape.escape_time, window.delta_tw_mean …
+    ratio: tuple[str, str] | None  # metric(mode A) / metric(mode B) of points equal but for the mode
+    claims: tuple[Claim, ...] = ()
+
+    def as_json(self) -> dict[str, Any]:
+        """The map as the spec writes it (``sweep.json``'s ``report``, read back by :func:`parse_report`)."""
+        return {
+            "title": self.title,
+            "x": self.x,
+            "y": self.y,
+            "metric": self.metric,
+            "ratio": "/".join(self.ratio) if self.ratio else None,
+            "claims": [{"threshold": f"{c.op} {c.threshold!r}", "says": c.says} for c in self.claims],
+        }
+
+
+@dataclasses.dataclass(frozen=True)
 class Spec:
     """A parsed sweep spec (names not yet checked against the nodes: see :func:`expand`)."""
 
@@ -100,6 +161,7 @@ class Spec:
     fixed: tuple[tuple[str, Any], ...]
     grid: tuple[Axis, ...]
     sample: Sample | None
+    report: tuple[Map, ...] = ()
 
     @property
     def axes(self) -> tuple[Axis, ...]:
@@ -188,6 +250,9 @@ def parse(doc: Any, path: Path) -> Spec:
     grid = doc.get("grid") or {}
     if not isinstance(grid, Mapping):
         raise fail("grid", "a map NODE.PARAM: [values] or {values: [...]} or {linspace: [start, stop, count]}")
+    sample = _sample(doc.get("sample"), fail)
+    axes = [str(k) for k in grid] + ([a.name for a in sample.axes] if sample else [])
+    all_modes = tuple(dict.fromkeys(m for _, ms in scenarios for m in ms))
     return Spec(
         path=path,
         name=str(doc.get("name") or path.stem),
@@ -199,7 +264,8 @@ def parse(doc: Any, path: Path) -> Spec:
         via_can=via_can,
         fixed=tuple((str(k), v) for k, v in fixed.items()),
         grid=tuple(_grid_axis(str(k), v, fail) for k, v in grid.items()),
-        sample=_sample(doc.get("sample"), fail),
+        sample=sample,
+        report=parse_report(doc.get("report"), axes, all_modes, fail),
     )
 
 
@@ -299,6 +365,78 @@ def _sample(body: Any, fail: Fail) -> Sample | None:
             raise fail(key, f"{bounds!r}: give [low, high] with low < high")
         axes.append(Axis(str(name), low=float(bounds[0]), high=float(bounds[1]), tied=_tied(spec, key, fail)))
     return Sample(method=str(method), count=count, seed=seed, axes=tuple(axes))
+
+
+def parse_report(body: Any, axes: Sequence[str], modes: Sequence[str], fail: Fail) -> tuple[Map, ...]:
+    """The ``report:`` block: a list of maps over the spec's ``axes`` (or a design column), ratios of its ``modes``."""
+    if body is None:
+        return ()
+    if not isinstance(body, list) or not body:
+        raise fail("report", "a list of maps {x: AXIS, y: AXIS, metric: COLUMN, ratio: A/B, claims: [...]}")
+    return tuple(_map(m, f"report[{i}]", axes, modes, fail) for i, m in enumerate(body))
+
+
+def _map(body: Any, key: str, axes: Sequence[str], modes: Sequence[str], fail: Fail) -> Map:
+    if not isinstance(body, Mapping):
+        raise fail(key, f"{body!r}: a map with the keys {', '.join(_MAP_KEYS)}")
+    extra = [str(k) for k in body if k not in _MAP_KEYS]
+    if extra:
+        raise fail(f"{key}: {extra[0]}", f"unknown key; allowed: {', '.join(_MAP_KEYS)}")
+    drawn = [*axes, *DESIGN_COLUMNS]
+    x, y = body.get("x"), body.get("y")
+    for k, v in (("x", x), ("y", y)):
+        if (v is not None or k == "x") and v not in drawn:
+            close = difflib.get_close_matches(str(v), drawn, n=1)
+            hint = f" (did you mean {close[0]}?)" if close else ""
+            raise fail(f"{key}: {k}", f"{v!r} is not an axis of the spec{hint}; allowed: {', '.join(drawn)}")
+    if x == y:
+        raise fail(f"{key}: y", f"{y!r}: the same axis as x")
+    metric = _metric(body.get("metric"), f"{key}: metric", fail)
+    ratio = body.get("ratio")
+    pair: tuple[str, str] | None = None
+    if ratio is not None:
+        a, sep, b = str(ratio).partition("/")
+        pair = (a.strip(), b.strip())
+        bad = [m for m in pair if m not in modes]
+        if not sep or bad or pair[0] == pair[1]:
+            raise fail(f"{key}: ratio", f"{ratio!r}: give two of the spec's modes as A/B ({', '.join(modes)})")
+    claims = body.get("claims") or []
+    if not isinstance(claims, list):
+        raise fail(f"{key}: claims", 'a list of thresholds ">= 1.8" or {threshold: ">= 1.8", says: TEXT}')
+    title = body.get("title")
+    if title is not None and not isinstance(title, str):
+        raise fail(f"{key}: title", "a string")
+    shown = f"{metric}, Mode {pair[0]} / Mode {pair[1]}" if pair else metric
+    return Map(
+        title=title or shown,
+        x=str(x),
+        y=None if y is None else str(y),
+        metric=metric,
+        ratio=pair,
+        claims=tuple(_claim(c, f"{key}: claims[{i}]", fail) for i, c in enumerate(claims)),
+    )
+
+
+def _metric(name: Any, key: str, fail: Fail) -> str:
+    """A metric column GROUP.FIELD of a row, checked against the fields of eaxle_analysis's metrics."""
+    names = [f"{g}.{f.name}" for g, cls in METRIC_FIELDS.items() for f in dataclasses.fields(cls)]
+    if name in names:
+        return str(name)
+    close = difflib.get_close_matches(str(name), names, n=1)
+    hint = f" (did you mean {close[0]}?)" if close else ""
+    raise fail(key, f"{name!r} is not a metric column{hint}; give GROUP.FIELD, groups {', '.join(METRIC_FIELDS)}")
+
+
+def _claim(body: Any, key: str, fail: Fail) -> Claim:
+    spec = body if isinstance(body, Mapping) else {"threshold": body}
+    extra = [str(k) for k in spec if k not in ("threshold", "says")]
+    m = _CLAIM.match(str(spec.get("threshold", ""))) if isinstance(spec.get("threshold"), str) else None
+    if extra or m is None:
+        raise fail(key, f'{body!r}: give a threshold ">= 1.8" (>=, >, <=, <) or {{threshold: ..., says: TEXT}}')
+    says = spec.get("says", "")
+    if not isinstance(says, str):
+        raise fail(f"{key}: says", "a string")
+    return Claim(_OPS.get(m["op"], m["op"]), float(m["value"]), says)
 
 
 # ---- sampling ---------------------------------------------------------------------------------

@@ -123,6 +123,33 @@ def test_keys_change_with_what_the_run_depends_on_and_nothing_else(tmp_path: Pat
     assert not set(base.values()) & {p.key for p in expand(tmp_path, doc)}
 
 
+GRID = {"sim.vehicle.mass": [250.0, 300.0], "sim.scenario.mu[0,2]": [2.8, 3.6]}
+MAP = {"x": "sim.vehicle.mass", "metric": "escape.escape_time"}
+
+
+def test_the_report_block_declares_maps_and_claims_and_survives_sweep_json(tmp_path: Path) -> None:
+    path = tmp_path / "spec.yaml"
+    path.write_text(yaml.safe_dump({"scenarios": "s", "modes": ["1", "2B"], "grid": GRID, "report": [
+        {"x": "sim.scenario.mu[0,2]", "y": "sim.vehicle.mass", "metric": "escape.escape_time", "ratio": "1/2B",
+         "claims": [">= 1", {"threshold": "≥ 1.8", "says": "the paper's 2.3x within 20 %"}]},
+        {"title": "ΔT_w", "x": "design.lambda", "metric": "clutch.C1.peak_abs_torque", "claims": ["< 40"]},
+    ]}, allow_unicode=True))  # fmt: skip
+    s = spec.load(path)
+    ratio, torque = s.report
+    assert (ratio.x, ratio.y, ratio.metric, ratio.ratio) == ("sim.scenario.mu[0,2]", "sim.vehicle.mass",
+                                                              "escape.escape_time", ("1", "2B"))  # fmt: skip
+    assert ratio.title == "escape.escape_time, Mode 1 / Mode 2B"
+    low, paper = ratio.claims
+    assert (low.op, low.threshold, paper.op, paper.threshold, paper.says) == (">=", 1.0, ">=", 1.8, paper.says)
+    assert [paper.holds(v) for v in (1.79, 1.8, 2.3, float("nan"))] == [False, True, True, False]
+    (below,) = torque.claims
+    assert [below.holds(v) for v in (39.9, 40.0)] == [True, False] and below.text == "< 40"
+    # written into sweep.json as JSON, read back with the same checks, to the same maps
+    again = spec.parse_report([m.as_json() for m in s.report], [a.name for a in s.axes], s.modes,
+                              lambda k, w: spec.SpecError(f"{k}: {w}"))  # fmt: skip
+    assert again == s.report
+
+
 BAD_SPECS: list[tuple[str, Any, str]] = [
     ("not a map", [1, 2], "a sweep spec is a map"),
     ("unknown top key", {"scenarios": "s", "grids": {}}, "grids: unknown key; allowed: name,"),
@@ -170,6 +197,23 @@ BAD_SPECS: list[tuple[str, Any, str]] = [
     ("bad tie", {"scenarios": "s", "grid": {"sim.vehicle.mass": {"values": [1.0], "with": ["sim.nope"]}}},
      "grid: sim.vehicle.mass: node 'sim' has no parameter 'nope'"),
     ("bad scenario entry", {"scenarios": [{"file": "x"}]}, "scenarios[0]: {'file': 'x'}: a scenario name or file"),
+    ("report not a list", {"scenarios": "s", "report": {"x": "sim.vehicle.mass"}}, "report: a list of maps"),
+    ("report unknown key", {"scenarios": "s", "grid": GRID, "report": [{**MAP, "z": 1}]},
+     "report[0]: z: unknown key; allowed: title, x, y, metric, ratio, claims"),
+    ("report x not an axis", {"scenarios": "s", "grid": GRID, "report": [{**MAP, "x": "sim.vehicle.mas"}]},
+     "report[0]: x: 'sim.vehicle.mas' is not an axis of the spec (did you mean sim.vehicle.mass?); allowed: "
+     "sim.vehicle.mass, sim.scenario.mu[0,2], design.lambda, design.i_w"),
+    ("report y same as x", {"scenarios": "s", "grid": GRID, "report": [{**MAP, "y": "sim.vehicle.mass"}]},
+     "report[0]: y: 'sim.vehicle.mass': the same axis as x"),
+    ("report bad metric", {"scenarios": "s", "grid": GRID, "report": [{**MAP, "metric": "escape.escape_tme"}]},
+     "report[0]: metric: 'escape.escape_tme' is not a metric column (did you mean escape.escape_time?)"),
+    ("report ratio of a mode not run", {"scenarios": "s", "modes": ["1", "2B"], "grid": GRID,
+                                        "report": [{**MAP, "ratio": "1/2A"}]},
+     "report[0]: ratio: '1/2A': give two of the spec's modes as A/B (1, 2B)"),
+    ("report bad threshold", {"scenarios": "s", "grid": GRID, "report": [{**MAP, "claims": ["at least 2"]}]},
+     "report[0]: claims[0]: 'at least 2': give a threshold \">= 1.8\""),
+    ("report bare number", {"scenarios": "s", "grid": GRID, "report": [{**MAP, "claims": [{"threshold": 1.8}]}]},
+     "report[0]: claims[0]: {'threshold': 1.8}: give a threshold"),
 ]  # fmt: skip
 
 
