@@ -38,16 +38,15 @@ class RobustnessError(ParameterError):
 
 
 @dataclasses.dataclass(frozen=True)
-class Verdict:
-    """One claim counted over one series of a map."""
+class Count:
+    """On how many points something holds."""
 
-    claim: spec.Claim
     holds: int  # points where it holds
     points: int  # points with a value
 
     @property
     def share(self) -> float:
-        """The share of the points with a value where the claim holds (NaN without any)."""
+        """The share of the points with a value where it holds (NaN without any)."""
         return self.holds / self.points if self.points else math.nan
 
     @property
@@ -59,6 +58,13 @@ class Verdict:
         if self.holds == self.points:
             return f"everywhere ({count})"
         return f"on {count} ({100 * self.share:.0f} %)" if self.holds else f"nowhere ({count})"
+
+
+@dataclasses.dataclass(frozen=True)
+class Verdict(Count):
+    """One claim counted over one series of a map."""
+
+    claim: spec.Claim
 
     def as_json(self) -> dict[str, Any]:
         c = self.claim
@@ -72,6 +78,7 @@ class Series:
 
     label: str
     values: tuple[float, ...]  # one per point, NaN where it has none
+    points: tuple[tuple[str, ...], ...]  # each point's scenario and value of every axis (the same in every map)
     operating_point: float | None  # the value at the scenario's own values of every axis, if a point is there
     verdicts: tuple[Verdict, ...]
 
@@ -130,9 +137,27 @@ class SweepMaps:
     def name(self) -> str:
         return str(self.sweep.get("name") or self.folder.name)
 
+    def together(self) -> tuple[str, Count] | None:
+        """The claims of two or more maps at once (their text, and on how many of the points every one of
+        them has a value at they all hold); None for the claims of one map, or maps that share no point
+        (other scenarios)."""
+        if sum(1 for m in self.maps if m.map.claims) < 2:
+            return None
+        claims = [(s, v.claim) for m in self.maps for s in m.series for v in s.verdicts]
+        valued = [{p for p, x in zip(s.points, s.values, strict=True) if math.isfinite(x)} for s, _ in claims]
+        common = set.intersection(*valued)
+        if not common:
+            return None
+        held = [{p for p, x in zip(s.points, s.values, strict=True) if c.holds(x)} for s, c in claims]
+        return " and ".join(c.text for _, c in claims), Count(len(common.intersection(*held)), len(common))
+
     def lines(self) -> list[str]:
-        """One verdict line per claim and series, map after map."""
-        return [line for m in self.maps for line in m.lines()]
+        """One verdict line per claim and series, map after map, then the claims of every map at once."""
+        out = [line for m in self.maps for line in m.lines()]
+        both = self.together()
+        if both is not None:
+            out.append(f"Every claim at once ({both[0]}) holds {both[1].where}")
+        return out
 
     def section(self) -> Section:
         """The report's section: where the numbers come from, the verdicts, the maps."""
@@ -158,8 +183,11 @@ class SweepMaps:
     def as_json(self, out: Path) -> dict[str, Any]:
         """The numbers for ``metrics.json`` (figure paths relative to the report folder ``out``)."""
         keys = ("spec", "version", "points")
+        both = self.together()
+        together = {"claims": both[0], "holds": both[1].holds, "points": both[1].points,
+                    "share": _finite(both[1].share)} if both else None  # fmt: skip
         return {"folder": str(self.folder), "name": self.name, **{k: self.sweep.get(k) for k in keys}, **self.counts,
-                "maps": [m.as_json(out) for m in self.maps]}  # fmt: skip
+                "maps": [m.as_json(out) for m in self.maps], "together": together}  # fmt: skip
 
 
 def _finite(x: float | None) -> float | None:
@@ -170,6 +198,11 @@ def _same(a: Any, b: Any) -> bool:
     if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
         return math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=1e-12)
     return str(a) == str(b)
+
+
+def _point(rows: Rows, i: int) -> tuple[str, ...]:
+    """Row ``i``'s point as the maps pair it: its scenario and its value of every axis."""
+    return (str(rows.columns["scenario"][i]), *(str(rows.columns[a][i]) for a in rows.axes))
 
 
 def _at_nominal(rows: Rows, i: int) -> bool:
@@ -218,8 +251,9 @@ def _draw(rows: Rows, m: spec.Map, key: str, out: Path) -> MapResult:
         values = tuple(v for _, v in items)
         at = [v for i, v in items if _at_nominal(rows, i)]
         with_value = int(np.isfinite(values).sum())
-        verdicts = tuple(Verdict(c, sum(1 for v in values if c.holds(v)), with_value) for c in m.claims)
-        drawn.append(Series(label, values, at[0] if at else None, verdicts))
+        verdicts = tuple(Verdict(sum(1 for v in values if c.holds(v)), with_value, c) for c in m.claims)
+        points = tuple(_point(rows, i) for i, _ in items)
+        drawn.append(Series(label, values, points, at[0] if at else None, verdicts))
     return MapResult(m, plot, tuple(drawn))
 
 

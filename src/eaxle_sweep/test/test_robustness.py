@@ -94,6 +94,13 @@ def test_each_claim_is_counted_on_every_pair_and_the_maps_are_drawn(tmp_path: Pa
     line = gains.lines()[0]
     assert line.startswith(f"ΔT_w gain: > 1.3 holds on {w.holds} of 17 points ({100 * w.holds / 17:.0f} %)")
     assert "values 1.26–1.38, 1.34 at the paper's operating point" in line
+    # both claims at once, on the points where both maps have a value
+    both = [(e, gr, k) for e, gr, k in pairs if (e, gr, k) != PARTIAL]
+    assert maps.together() is not None
+    text, count = maps.together() or ("", None)
+    assert text == "≥ 5 and > 1.3" and count is not None and count.points == len(both) == 16
+    assert count.holds == sum(1 for e, gr, k in both if ratio(e, k) >= 5.0 and gain(gr) > 1.3)
+    assert maps.lines()[-1] == f"Every claim at once (≥ 5 and > 1.3) holds {count.where}"
     # heatmaps under the report's figures, with the section and the numbers for metrics.json
     for m in maps.maps:
         assert m.plot.path.parent == out / "figures" / "robustness" / "robust2" and m.plot.path.stat().st_size > 10_000
@@ -103,6 +110,7 @@ def test_each_claim_is_counted_on_every_pair_and_the_maps_are_drawn(tmp_path: Pa
     doc = json.loads(json.dumps(maps.as_json(out), allow_nan=False))
     verdict = doc["maps"][0]["series"][0]["verdicts"][0]
     assert (verdict["claim"], verdict["holds"], verdict["points"]) == ("≥ 5", v.holds, 16)
+    assert (doc["together"]["holds"], doc["together"]["points"]) == (count.holds, 16)
     assert doc["maps"][0]["figure"] == "figures/robustness/robust2/" + yaw.plot.path.name
 
 
