@@ -5,6 +5,9 @@ wheel (``allocator.traction``) the locked pair no longer spins up on the falling
 Formula, so 2B escapes sooner than Mode 1 wherever the gripping wheel can carry more than Mode 1
 gives it, and ≥ 1.8× sooner where it carries most of (1 + λ)·T_0. In auto the same limit holds
 the low-μ wheel while the supervisor decides, so the lock engages onto a wheel that has not spun up.
+While the lock engages the limit acts through the slipping clutch (the plates' torque at the measured
+normal force counts against the gripping wheel's bound), and a limit that binds is never lifted by
+its own rise, so where the tire and not the axle limits the escape 2B ties Mode 1.
 """
 
 from __future__ import annotations
@@ -32,9 +35,9 @@ def escape(root: Path, mu_high: float, mode: str, clutch: str | None = None) -> 
     return e
 
 
-@pytest.mark.parametrize(("mu_high", "ratio"), [(1.6, 1.0), (2.0, 1.2), (2.5, 1.6), (3.0, 1.8), (3.5, 1.8)])
+@pytest.mark.parametrize(("mu_high", "ratio"), [(1.6, 1.1), (2.0, 1.35), (2.5, 1.75), (3.0, 2.0), (3.5, 2.0)])
 def test_2b_escapes_sooner_than_mode_1_over_mu_high(tmp_path: Path, mu_high: float, ratio: float) -> None:
-    """t_e(Mode 1) > ratio·t_e(2B); ≥ 1.8 from μ_high = 3.0, where μ_high·F_z·R_w reaches (1 + λ)·T_0."""
+    """t_e(Mode 1) > ratio·t_e(2B); ≥ 2 from μ_high = 3.0, where μ_high·F_z·R_w reaches (1 + λ)·T_0."""
     m1, m2b = escape(tmp_path, mu_high, "1"), escape(tmp_path, mu_high, "2B", "C1")
     assert m1.escape_time is not None and m2b.escape_time is not None
     assert m1.escape_time > ratio * m2b.escape_time
@@ -44,8 +47,9 @@ def test_2b_escapes_sooner_than_mode_1_over_mu_high(tmp_path: Path, mu_high: flo
 def test_at_mu_high_1_2_the_tire_not_the_axle_limits_the_escape(tmp_path: Path) -> None:
     """μ_high·F_z·R_w < T_0: Mode 1's own motor already saturates the gripping tire, so no mode escapes sooner.
 
-    Forced 2B is 11 % slower there (0.539 against 0.486 s): the locked pair spins up while the lock
-    engages (src/eaxle_tv/README.md, Traction control). The bound holds that cost, not a tie.
+    The best 2B can do is a tie (0.488 against 0.486 s): the traction limit acts through the
+    slipping clutch while the lock engages, so the locked pair does not spin the gripping wheel up
+    (src/eaxle_tv/README.md, Traction control). Without that 2B was 11 % slower.
     """
     m1, m2b = escape(tmp_path, 1.2, "1"), escape(tmp_path, 1.2, "2B", "C1")
     bag = read_bag(tmp_path / "mu1.2_1", {"/eaxle/vehicle_state": ["fx_rl", "normal_load_rl"]})
@@ -54,7 +58,7 @@ def test_at_mu_high_1_2_the_tire_not_the_axle_limits_the_escape(tmp_path: Path) 
     assert float(np.max(tire["fx_rl"] / capacity)) > 0.95  # Mode 1 uses all the tire has
     assert float(np.max(capacity)) * WHEEL_RADIUS < m1.t0  # and that is less than one motor gives (T_0)
     assert m1.escape_time is not None and m2b.escape_time is not None
-    assert m2b.escape_time <= 1.15 * m1.escape_time
+    assert m2b.escape_time <= 1.02 * m1.escape_time
 
 
 def test_auto_engages_like_forced_2b(tmp_path: Path) -> None:

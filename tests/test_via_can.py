@@ -53,10 +53,12 @@ def test_scenario_1_trends_hold_through_the_codec(scenario_1: tuple[Path, Path])
 
 
 def test_the_plant_runs_on_what_the_ecus_decoded(scenario_1: tuple[Path, Path]) -> None:
-    """The ECUs' commands are the allocator's within the DBC resolution (0.001 N·m, 0.125 N), a frame late.
+    """The ECUs' commands are the allocator's within the DBC resolution (0.001 N·m, 0.125 N).
 
-    Motor setpoints go every 1 ms, clutch setpoints every 5 ms (the DBC's cycle times): the clutch
-    command the ECU holds is one the allocator gave within the last 6 ms.
+    Motor setpoints go every 1 ms, clutch setpoints every 5 ms (the DBC's cycle times). What the
+    ECUs realize is stamped with the step whose setpoint frame it decoded (the bridge sends it in
+    that step, the plant applies it in the next): the motor torques are the allocator's of the same
+    stamp, and the clutch command the ECU holds is one the allocator gave within the last 6 ms.
     """
     bag = scenario_1[1]
     asked = by_stamp(bag, AXLE_CMD.name)
@@ -64,11 +66,12 @@ def test_the_plant_runs_on_what_the_ecus_decoded(scenario_1: tuple[Path, Path]) 
     assert len(realized) > 300
     matched = 0
     for stamp, got in realized.items():
-        sent = asked.get(stamp - 1_000_000)  # the setpoint frame of the previous step
+        sent = asked.get(stamp)  # the setpoint frame of this step
         if sent is None:
             continue
         assert got.motor_torque_left == pytest.approx(sent.motor_torque_left, abs=0.0005 + 1e-12)
-        recent = [asked[s] for s in range(stamp - 6_000_000, stamp, 1_000_000) if s in asked]
+        assert got.motor_torque_right == pytest.approx(sent.motor_torque_right, abs=0.0005 + 1e-12)
+        recent = [asked[s] for s in range(stamp - 5_000_000, stamp + 1, 1_000_000) if s in asked]
         assert any(abs(got.clutch_normal_force_c1 - c.clutch_normal_force_c1) <= 0.0625 + 1e-9 for c in recent)
         assert any(got.clutch_lock_c1 == c.clutch_lock_c1 for c in recent)
         matched += 1

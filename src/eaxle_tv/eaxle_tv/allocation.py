@@ -16,7 +16,11 @@ Mode by mode:
 * Mode 2B: one clutch locked, the design case of §3.4: the wheel that the lock overdrives (the
   right one for C1) is on low adhesion and carries no torque, so T_Σ sits on the high-adhesion
   wheel, T_w,hi = i_w (T_m,hi + λ T_m,lo) (eq. 34). Both motors work toward their limits, the
-  overdriven side last (least lock torque), with |T_c| = T_m,lo/κ_o ≤ T_c,max(lock).
+  overdriven side last (least lock torque), with |T_c| = T_m,lo/κ_o ≤ T_c,max(lock). While the lock
+  engages (the plates still slip) the clutch torque is eq. 46's at the measured normal force and
+  slip, not a choice: eq. 15 holds with it, so the gripping wheel's traction limit counts what the
+  clutch already moves onto it, and the overdriven side's motor gets only what the lock would
+  give it within that limit (``clutch_torque``; :func:`eaxle_tv.closedform.solve_engaging_frame`).
 * Mode 3 and SAFE: no motor torque; in SAFE the node ramps the previous commands down
   (:meth:`Allocator.ramp_to_zero`) instead of stepping them.
 
@@ -95,6 +99,7 @@ class Allocator:
         slip_speed: float = 0.0,
         traction: tuple[float, float] = (math.inf, math.inf),
         clutch_limit: float = math.inf,
+        clutch_torque: float = math.nan,
     ) -> Allocation:
         """Allocate (T_Σ*, ΔT_w*) in ``mode`` with ``clutch`` active; ``slip_speed`` is that clutch's Δω_c (eq. 47).
 
@@ -102,13 +107,25 @@ class Allocator:
         ``traction``: upper bounds (T_wL,max, T_wR,max) ≥ 0 on the wheel torques, the traction
         control's slip limits (:mod:`eaxle_tv.traction`; ∞: none). In Mode 2B only the gripping
         wheel's applies (the overdriven one carries nothing).
-        ``clutch_limit``: a further bound on a slipping clutch's |T_c|, N·m (the stick-slip guard's).
+        ``clutch_limit``: a further bound on a slipping clutch's |T_c|, N·m (the stick-slip guard's);
+        in Mode 2B on the lock's (what the plates hold at the measured normal force, :meth:`lock_capacity`).
+        ``clutch_torque``: in Mode 2B, the torque the active clutch carries while it engages, not yet
+        locked (static-mapping sign, :meth:`engaging_torque`); the allocation then holds eq. 15 with
+        it (the traction limit acting through the slipping clutch). NaN: locked, eq. 34.
         A non-finite request counts as zero (the supervisor reports it as implausible).
         """
         return Allocation._make(closedform.allocate(
             self._p, t_sum, delta_tw, int(mode), int(clutch), omega_m_left, omega_m_right, slip_speed,
-            traction[0], traction[1], clutch_limit,
+            traction[0], traction[1], clutch_limit, clutch_torque,
         ))  # fmt: skip
+
+    def lock_capacity(self, normal_force: float) -> float:
+        """|T_c| a sticking clutch holds under the normal force F_N: min(K_c μ_s F_N, T_c,max(lock)) (eqs. 41, 49)."""
+        return closedform.lock_capacity(self._p, normal_force)
+
+    def engaging_torque(self, normal_force: float, slip_speed: float) -> float:
+        """T_c (static-mapping sign) of a clutch slipping at Δω_c under the normal force F_N (eqs. 46, 47)."""
+        return closedform.engaging_torque(self._p, normal_force, slip_speed)
 
     def feasible_delta_tw(
         self, t_sum: float, delta_tw: float, omega_m_left: float, omega_m_right: float

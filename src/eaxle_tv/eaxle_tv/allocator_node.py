@@ -58,6 +58,8 @@ class AllocatorNode:
             a_x=vehicle.ax if vehicle else 0.0,
             wheel_left=axle.wheel_speed_left, wheel_right=axle.wheel_speed_right,
             shaft_left=axle.shaft_torque_left, shaft_right=axle.shaft_torque_right,
+            normal_force_c1=axle.clutch_normal_force_c1, normal_force_c2=axle.clutch_normal_force_c2,
+            locked_c1=axle.clutch_locked_c1, locked_c2=axle.clutch_locked_c2,
         )  # fmt: skip
         a, cc, tv = r.allocation, r.clutch, r.tv
         header = self.host.types.header(now)

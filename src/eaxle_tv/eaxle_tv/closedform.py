@@ -224,12 +224,54 @@ def solve_lock_frame(
 
 
 @_compiled
+def solve_engaging_frame(
+    a: float, b: float, lam: float, k2: float, cap: float, c: float, s_req: float, w_drv: float
+) -> tuple[float, float, float]:
+    """Mode 2B while the lock engages, in the clutch frame: (u, v, c) with the clutch slipping at torque c.
+
+    Until the plates stick the clutch torque is not the allocator's to choose: eq. 46 sets it from
+    the normal force and the slip (:func:`engaging_torque`), and eq. 15 holds with that c, T_w,drv =
+    u − k_1 c and T_w,oth = v + k_2 c. The overdriven side's motor gets what the lock would give it
+    (:func:`solve_lock_frame`'s v, the traction limit included: torque the gripping wheel cannot
+    take only spins the low-μ wheel up, and its energy reaches the gripping wheel once the plates
+    stick), and while the plates carry torque toward the gripping wheel (c < 0: the overdriven side
+    runs past the lock's speed ratio, eq. 33) no more than they carry across, v ≤ −k_2 c: the low-μ
+    wheel gets nothing (T_w,oth = 0, the design case of §3.4) and is not driven further past
+    synchronism, the plates bring it back. Below synchronism (c > 0) or before the plates touch
+    (c = 0) the motor spins it toward the lock's ratio. The driving side's motor makes up T_w,drv =
+    min(w_drv, s_req − T_w,oth): the traction limit acts through the slipping clutch, so what the
+    clutch already moves onto the gripping wheel counts against its bound. With c = −v/k_2
+    (synchronous, carrying the overdriven motor's torque) this is :func:`solve_lock_frame`.
+    """
+    v_max = min(b, k2 * cap)
+    s = clip(s_req, 0.0, min(a + lam * v_max, w_drv))
+    v = clip((s - a) / lam, 0.0, v_max)
+    if c < 0.0:
+        v = min(v, -k2 * c)
+    u = clip(min(w_drv, s_req - v - k2 * c) + lam * k2 * c, 0.0, a)
+    return u, v, c
+
+
+@_compiled
 def motor_limits(p: NDArray[np.float64], omega_m_left: float, omega_m_right: float) -> tuple[float, float]:
     """T_lim of each motor at its speed (the shared envelope, paper §5)."""
     t_max, p_max, speed_max, taper = p[T_MAX], p[P_MAX], p[SPEED_MAX], p[TAPER]
     return torque_limit(omega_m_left, t_max, p_max, speed_max, taper), torque_limit(
         omega_m_right, t_max, p_max, speed_max, taper
     )
+
+
+@_compiled
+def engaging_torque(p: NDArray[np.float64], normal_force: float, slip_speed: float) -> float:
+    """Static-mapping T_c of a clutch slipping at Δω_c under the normal force F_N (eq. 46, the sign of eq. 47)."""
+    t = slip_torque(normal_force, slip_speed, p[K_C], p[MU_S], p[MU_K], p[OMEGA_S], p[DELTA], p[CAP_SLIP])
+    return transfer_sign_of(p[K_D], slip_speed) * abs(t)
+
+
+@_compiled
+def lock_capacity(p: NDArray[np.float64], normal_force: float) -> float:
+    """|T_c| a sticking clutch holds under F_N: min(K_c μ_s F_N, T_c,max(lock)) (eqs. 41, 49)."""
+    return float(min(p[K_C] * p[MU_S] * max(normal_force, 0.0), p[CAP_LOCK]))
 
 
 @_compiled
@@ -271,6 +313,7 @@ def allocate(
     traction_left: float,
     traction_right: float,
     clutch_limit: float,
+    clutch_torque: float,
 ) -> Result:
     """One allocation (:meth:`eaxle_tv.allocation.Allocator.allocate`, which states its arguments)."""
     s_req = t_sum if math.isfinite(t_sum) else 0.0
@@ -285,8 +328,10 @@ def allocate(
         a, b, w_drv, w_oth, d_frame = i_w * lim_r, i_w * lim_l, traction_right, traction_left, -d_req
     else:
         a, b, w_drv, w_oth, d_frame = i_w * lim_l, i_w * lim_r, traction_left, traction_right, d_req
-    if coupled and mode == _MODE_2B:
-        u, v, c = solve_lock_frame(a, b, p[LAM], k2, p[CAP_LOCK], s_req, w_drv)
+    if coupled and mode == _MODE_2B and math.isfinite(clutch_torque):
+        u, v, c = solve_engaging_frame(a, b, p[LAM], k2, p[CAP_LOCK], clutch_torque, s_req, w_drv)
+    elif coupled and mode == _MODE_2B:
+        u, v, c = solve_lock_frame(a, b, p[LAM], k2, min(p[CAP_LOCK], clutch_limit), s_req, w_drv)
     else:
         c_lo = c_hi = 0.0
         if coupled and abs(slip_speed) >= p[SLIP_MIN]:

@@ -16,6 +16,12 @@
   within those limits and one clutch-command step (eqs. 44–46), as :mod:`eaxle_tv.yawcontrol`, :mod:`eaxle_tv.traction`,
   :mod:`eaxle_tv.allocation` and :mod:`eaxle_tv.clutchcmd` define them; in Mode 2A
   the allocation's clutch torque is also bounded by the stick-slip guard (:mod:`eaxle_tv.stickguard`).
+  In Mode 2B, until the active clutch reports locked, the allocation takes the torque the slipping
+  plates carry at the measured normal force and slip (eq. 46) instead of the lock's: while the
+  lock engages the traction limit then acts on the torque the gripping wheel really gets. Once
+  locked, the lock's torque is bounded by what the plates hold at the measured normal force
+  (eqs. 41, 49): a lock that sticks before the actuator has reached F_N,max is not asked for more
+  than it holds, so it does not break away and stick again (stick-slip while engaging).
 
 Only ``solve_time`` reads a clock, and only when given one (``clock``): without it the result of
 a step depends on its inputs alone.
@@ -118,13 +124,18 @@ class ControlStep:
         wheel_right: float,
         shaft_left: float,
         shaft_right: float,
+        normal_force_c1: float = math.nan,
+        normal_force_c2: float = math.nan,
+        locked_c1: bool = False,
+        locked_c2: bool = False,
     ) -> StepResult:
         """The control step stamped ``now_ns``.
 
         Inputs (REP 103 signs, SI units): road-wheel angle δ_f (rad), the driver's T_Σ* (N·m),
         v_x (m/s), the measured yaw rate (rad/s), the motor speeds (rad/s), the clutch slips
-        Δω_c1, Δω_c2 (eq. 47, rad/s), a_x (m/s²), the rear wheel speeds ω_wL, ω_wR (rad/s) and
-        half-shaft torques T_sL, T_sR (eq. 43, N·m).
+        Δω_c1, Δω_c2 (eq. 47, rad/s), a_x (m/s²), the rear wheel speeds ω_wL, ω_wR (rad/s),
+        half-shaft torques T_sL, T_sR (eq. 43, N·m) and the clutches' measured normal forces F_N
+        (N; NaN: not measured) and lock states.
         """
         modes = self.modes
         while modes and modes[0][0] < now_ns:
@@ -157,8 +168,15 @@ class ControlStep:
             # gripping one (select-high), and in 2B only the gripping wheel's bound applies anyway.
             launch = mode == _LOCK or abs(v_x) < self._yaw_speed
             drive = t_sum if launch else min(t_sum, tc.drive_limit(tv.delta_tw_request))
+            engaging = math.nan  # 2B before the plates stick: their own torque (eq. 46)
+            if mode == _LOCK:
+                f_n, locked = (normal_force_c1, locked_c1) if clutch == _C1 else (normal_force_c2, locked_c2)
+                if math.isfinite(f_n) and locked:
+                    cap = self.allocator.lock_capacity(f_n)  # what the stuck plates hold at F_N (eqs. 41, 49)
+                elif math.isfinite(f_n):
+                    engaging = self.allocator.engaging_torque(f_n, slip)
             a = self.allocator.allocate(
-                drive, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, tc.limits, cap
+                drive, tv.delta_tw_request, mode, clutch, w_left, w_right, slip, tc.limits, cap, engaging
             )
         solve = clock() - start if clock is not None else 0.0
         self.allocation = a

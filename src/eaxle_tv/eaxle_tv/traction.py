@@ -32,8 +32,14 @@ s = ω_w R_w − V exceeds s*, a PI on the excess (the wheel's speed responds to
 integrator, J ω̇_w = T_w − R_w F_x) bounds the torque: I ← I − k_i (s − s*) Δt, T_w,max =
 max(0, I − k_p (s − s*)), started bumplessly at the torque the wheel carried (I = T_w). At the
 limit I settles on the torque the road carries at κ_max plus what accelerates the wheel. Once the
-bound stands ``release_margin`` above the wheel's torque while s < s* (the driver asks less than
-the road carries) the limit is lifted (T_w,max = ∞).
+bound the last allocation was given stood ``release_margin`` above the torque it gave the wheel
+while s < s* (the limit did not bind: the driver asks less than the road carries) the limit is
+lifted (T_w,max = ∞). The comparison is with that step's bound, not the new one: as the slip falls
+back below s* the proportional term raises the bound by k_p·|s − s*| within one step, and read
+against the torque the old bound allowed that looked like a request below the limit; behind the
+locked pair of Mode 2B (both motors, the overdriven wheel and the lock's inertia on one tire) the
+lifted limit let the whole aggregated torque onto a wheel already at its slip limit, which spun it
+onto the falling side of the Magic Formula for ≈ 0.1 s at every release.
 """
 
 from __future__ import annotations
@@ -74,6 +80,7 @@ class WheelSlip(NamedTuple):
     limited: bool = False
     wheel_speed: float = math.nan  # ω_w of the last step, rad/s (NaN: none yet)
     friction: float = 0.0  # μ̂, the friction the wheel uses (low-passed), 1
+    bound: float = math.inf  # T_w,max given to the last allocation, N·m (∞: not limited)
 
 
 class TractionState(NamedTuple):
@@ -185,8 +192,8 @@ class TractionControl:
         if limited:
             integral = max(0.0, integral - p.ki * excess * dt)
             bound = max(0.0, integral - p.kp * excess)
-            if excess < 0.0 and bound > t_w + p.release_margin:
-                limited = False  # the road carries more than is asked
+            if excess < 0.0 and w.bound > t_w + p.release_margin:
+                limited = False  # the last bound did not bind: the road carries more than is asked
         if not limited:
             return WheelSlip(u, 0.0, False, omega_w, friction), math.inf, kappa
-        return WheelSlip(u, integral, True, omega_w, friction), bound, kappa
+        return WheelSlip(u, integral, True, omega_w, friction, bound), bound, kappa

@@ -21,7 +21,7 @@ from eaxle_model.friction import slip_torque_of
 from eaxle_model.gears import ToothSet
 from eaxle_model.kinematics import unit_speeds
 from eaxle_model.modes import Clutch, Mode
-from eaxle_model.statics import wheel_torques
+from eaxle_model.statics import transfer_sign, wheel_torques
 from eaxle_tv.allocation import Allocation, Allocator, AllocatorParams
 
 from . import lpref
@@ -252,6 +252,58 @@ def test_mode2b_lock_capacity_caps_the_overdriven_motor() -> None:
     assert got.t_m_right == pytest.approx(SHIPPED.motor.t_max)
     assert got.t_m_left == pytest.approx(SHIPPED.ratios.kappa_o * 50.0)
     assert abs(got.t_c2) == pytest.approx(50.0)
+
+
+@pytest.mark.parametrize("clutch", [Clutch.C1, Clutch.C2])
+@pytest.mark.parametrize("t_c", [-60.0, -30.0, 0.0, 10.0])
+def test_mode2b_engaging_holds_the_traction_limit_through_the_slipping_clutch(clutch: Clutch, t_c: float) -> None:
+    """While the lock engages, eq. 15 with the plates' own T_c: the gripping wheel gets its bound, no more.
+
+    A bound below T_0 leaves the overdriven side's motor nothing beyond what the clutch moves (it
+    would only spin the low-μ wheel up); the gripping side's motor makes up the bound minus what the
+    clutch already puts on that wheel.
+    """
+    bound = 200.0
+    traction = (bound, math.inf) if clutch == Clutch.C1 else (math.inf, bound)
+    got = TABLE_3.allocate(1e4, 0.0, Mode.MODE_2B, clutch, 50.0, 50.0, traction=traction, clutch_torque=t_c)
+    t_c1, t_c2 = (t_c, 0.0) if clutch == Clutch.C1 else (0.0, t_c)
+    assert (got.t_c1, got.t_c2) == (t_c1, t_c2)
+    t_wl, t_wr = wheel_torques(SHIPPED.ratios, got.t_m_left, got.t_m_right, got.t_c1, got.t_c2)
+    gripping, overdriven = (t_wl, t_wr) if clutch == Clutch.C1 else (t_wr, t_wl)
+    assert gripping == pytest.approx(bound)
+    assert (got.t_m_right if clutch == Clutch.C1 else got.t_m_left) == 0.0
+    assert overdriven == pytest.approx(SHIPPED.ratios.k2 * t_c)
+    assert got.t_sum == pytest.approx(t_wl + t_wr) and got.delta_tw == pytest.approx(t_wl - t_wr)
+
+
+@pytest.mark.parametrize("bound", [150.0, 400.0, math.inf])
+def test_mode2b_engaging_with_the_lock_torque_is_the_lock(bound: float) -> None:
+    """A clutch carrying exactly what the lock would (T_c = −T_mR/κ_o, eq. 34) gives the lock's allocation."""
+    locked = TABLE_3.allocate(1e4, 0.0, Mode.MODE_2B, Clutch.C1, 50.0, 85.0, traction=(bound, math.inf))
+    engaging = TABLE_3.allocate(
+        1e4, 0.0, Mode.MODE_2B, Clutch.C1, 50.0, 85.0, traction=(bound, math.inf), clutch_torque=locked.t_c1
+    )
+    assert engaging.t_m_left == pytest.approx(locked.t_m_left) and engaging.t_m_right == pytest.approx(locked.t_m_right)
+    assert engaging.t_sum == pytest.approx(locked.t_sum)
+
+
+def test_mode2b_lock_holds_no_more_than_its_plates_at_the_normal_force() -> None:
+    """A lock stuck at a low F_N holds K_c μ_s F_N (eqs. 41, 49): the overdriven motor is capped at κ_o times that."""
+    held = TABLE_3.lock_capacity(1000.0)
+    clutch = SHIPPED.clutch
+    assert held == pytest.approx(clutch.torque_coefficient * clutch.mu_static * 1000.0) and held < clutch.capacity_lock
+    assert TABLE_3.lock_capacity(1e6) == clutch.capacity_lock
+    got = TABLE_3.allocate(1e4, 0.0, Mode.MODE_2B, Clutch.C1, 50.0, 85.0, clutch_limit=held)
+    assert abs(got.t_c1) == pytest.approx(held)
+    assert got.t_m_right == pytest.approx(SHIPPED.ratios.kappa_o * held)
+
+
+def test_engaging_torque_is_eq46_at_the_normal_force_with_the_transfer_sign() -> None:
+    for slip in (-20.0, -3.0, 3.0, 20.0):
+        want = transfer_sign(SHIPPED.ratios, slip) * abs(slip_torque_of(SHIPPED.clutch, 3000.0, slip))
+        assert TABLE_3.engaging_torque(3000.0, slip) == pytest.approx(want, rel=1e-12)
+        assert want != 0.0
+    assert TABLE_3.engaging_torque(3000.0, 0.0) == 0.0
 
 
 def test_infeasible_request_gets_the_nearest_point_by_priority() -> None:

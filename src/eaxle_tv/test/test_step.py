@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from typing import Any
 
 import pytest
 from hypothesis import given
@@ -19,7 +20,8 @@ MS = 1_000_000
 VALUES = paramfile.for_node("allocator", AllocatorNode.DEFAULTS)
 P = build(AllocatorConfig, VALUES.values, VALUES.sources)
 OMEGA_D, OMEGA_O = unit_speeds(P.axle.ratios, 500.0)  # split ring and output at 500 rad/s (eq. 2)
-DRIVING = {"steer": 0.0, "t_sum": 300.0, "v_x": 10.0, "yaw_rate": 0.0, "omega_m_left": 500.0, "omega_m_right": 500.0,
+DRIVING: dict[str, Any] = {
+           "steer": 0.0, "t_sum": 300.0, "v_x": 10.0, "yaw_rate": 0.0, "omega_m_left": 500.0, "omega_m_right": 500.0,
            "slip_c1": OMEGA_D - OMEGA_O, "slip_c2": OMEGA_D - OMEGA_O,
            "a_x": 0.0, "wheel_left": 10.0 / 0.225, "wheel_right": 10.0 / 0.225, "shaft_left": 150.0,
            "shaft_right": 150.0}  # fmt: skip
@@ -82,3 +84,16 @@ def test_only_a_given_clock_reaches_the_result() -> None:
     a, b = plain.step(MS, **DRIVING), again.step(MS, **DRIVING)
     assert a == b and a.solve_time == 0.0
     assert r._replace(solve_time=0.0) == a  # the clock changes nothing else
+
+
+def test_mode_2b_allocates_with_the_plates_torque_until_the_clutch_locks() -> None:
+    """Before the plates stick the 2B allocation takes eq. 46's torque at the measured F_N; once locked, the lock's."""
+    engaging, locked = ControlStep(P, 0), ControlStep(P, 0)
+    for core in (engaging, locked):
+        core.mode_received(0, Mode.MODE_2B, Clutch.C1)
+    a = engaging.step(MS, **DRIVING, normal_force_c1=3000.0, locked_c1=False).allocation
+    b = locked.step(MS, **DRIVING, normal_force_c1=3000.0, locked_c1=True).allocation
+    want = engaging.allocator.engaging_torque(3000.0, DRIVING["slip_c1"])
+    assert want != 0.0 and a.t_c1 == pytest.approx(want)
+    r = P.axle.ratios
+    assert b.t_c1 == pytest.approx(-r.i_w * b.t_m_right / r.k2)  # the lock's c = −v/k_2 (eq. 34)

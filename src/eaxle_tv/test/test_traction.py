@@ -99,6 +99,28 @@ def test_the_limit_lifts_once_the_driver_asks_less_than_the_road_carries() -> No
     assert bounds[-1] == (math.inf, math.inf) and not state.left.limited
 
 
+def test_a_binding_limit_is_not_lifted_by_its_own_rise() -> None:
+    """The allocation gives the wheel exactly its bound: the limit holds while the slip falls back and the bound rises.
+
+    Lifting compares the torque given with the bound it was given under, not with the new bound:
+    the proportional term raises the bound by k_p·|s − s*| in one step as the wheel grips again.
+    """
+    v = 5.0
+    control = TractionControl(CAR, TC)
+    state, bounds, _ = run(control, 200, v, (1.3 * v / R, v / R), (300.0, 0.0), (300.0, 0.0))
+    given = bounds[-1][0]
+    assert given < 300.0
+    rises = []
+    for _ in range(300):  # the wheel grips again; each step the allocation gives it the last bound
+        state, out = control.step(state, v, 0.0, 0.0, (v / R, v / R), (given, 0.0), (given, 0.0), DT)
+        rises.append(out.limit_left - given)
+        given = out.limit_left
+        assert state.left.limited and math.isfinite(given)
+    assert max(rises) > TC.release_margin  # the bound did rise faster than the margin in one step
+    state, bounds, _ = run(control, 2, v, (v / R, v / R), (50.0, 0.0), (50.0, 0.0), state)
+    assert bounds[-1] == (math.inf, math.inf) and not state.left.limited  # a request below it: lifted
+
+
 def test_disabled_limits_nothing() -> None:
     off = TractionControl(CAR, dataclasses.replace(TC, enabled=False))
     _, bounds, _ = run(off, 100, 5.0, (2.0 * 5.0 / R, 5.0 / R), (300.0, 0.0), (300.0, 0.0))
