@@ -16,6 +16,12 @@
   within those limits and one clutch-command step (eqs. 44–46), as :mod:`eaxle_tv.yawcontrol`, :mod:`eaxle_tv.traction`,
   :mod:`eaxle_tv.allocation` and :mod:`eaxle_tv.clutchcmd` define them; in Mode 2A
   the allocation's clutch torque is also bounded by the stick-slip guard (:mod:`eaxle_tv.stickguard`).
+  In Mode 2B, until the active clutch reports locked, the allocation takes the torque the slipping
+  plates carry at the measured normal force and slip (eq. 46) instead of the lock's: while the
+  lock engages the traction limit then acts on the torque the gripping wheel really gets. Once
+  locked, the lock's torque is bounded by what the plates hold at the measured normal force
+  (eqs. 41, 49): a lock that sticks before the actuator has reached F_N,max is not asked for more
+  than it holds, so it does not break away and stick again (stick-slip while engaging).
 
 The numeric part (everything but the mode queue and the stick-slip guard's lookup) is one
 compiled call, :func:`control_step`, whose state is a float64 vector (:data:`N_STATE` values);
@@ -68,7 +74,7 @@ _SAFE_CODE, _MODE_1_CODE, _LOCK_CODE, _C1_CODE = int(Mode.SAFE), int(Mode.MODE_1
 #: :class:`~eaxle_tv.traction.WheelSlip` fields of the left and the right wheel, the
 #: :class:`~eaxle_tv.clutchcmd.LeadState` fields, the last :class:`~eaxle_tv.allocation.Allocation`
 #: and Mode 2A's feasible |ΔT_w| toward the last request (eq. 30).
-TV, WHEEL_L, WHEEL_R, LEAD, LAST, REACH, N_STATE = 0, 4, 9, 14, 16, 24, 25
+TV, WHEEL_L, WHEEL_R, LEAD, LAST, REACH, N_STATE = 0, 4, 10, 16, 18, 26, 27
 
 @schema
 class AllocatorConfig:
@@ -134,12 +140,17 @@ def control_step(
     wheel_right: float,
     shaft_left: float,
     shaft_right: float,
+    normal_force_c1: float,
+    normal_force_c2: float,
+    locked_c1: bool,
+    locked_c2: bool,
 ) -> Outputs:
     """Yaw control, traction control, allocation and clutch command in ``mode`` (module docstring).
 
     ``s`` is the state (:data:`N_STATE` values, updated in place); ``ramp`` the SAFE ramp per step,
     N·m; ``yaw_speed`` the speed above which the yaw controller acts; ``clutch_limit`` the stick-slip
-    guard's bound on a slipping clutch's |T_c|. The rest are :meth:`ControlStep.step`'s inputs.
+    guard's bound on a slipping clutch's |T_c| (in Mode 2B, once locked, the lock's holding capacity at
+    the measured normal force takes its place). The rest are :meth:`ControlStep.step`'s inputs.
     """
     last_t_sum, last_delta_tw = s[LAST + 4], s[LAST + 5]
     realized = last_delta_tw if mode != _SAFE_CODE else math.nan
@@ -149,15 +160,15 @@ def control_step(
         p_yaw, s[TV], s[TV + 1], s[TV + 2], s[TV + 3], steer, v_x, yaw_rate, dt, realized, last_t_sum
     )
     s[TV], s[TV + 1], s[TV + 2], s[TV + 3] = r_lag, integral, request, drive
-    left = (s[WHEEL_L], s[WHEEL_L + 1], s[WHEEL_L + 2] != 0.0, s[WHEEL_L + 3], s[WHEEL_L + 4])
-    right = (s[WHEEL_R], s[WHEEL_R + 1], s[WHEEL_R + 2] != 0.0, s[WHEEL_R + 3], s[WHEEL_R + 4])
+    left = (s[WHEEL_L], s[WHEEL_L + 1], s[WHEEL_L + 2] != 0.0, s[WHEEL_L + 3], s[WHEEL_L + 4], s[WHEEL_L + 5])
+    right = (s[WHEEL_R], s[WHEEL_R + 1], s[WHEEL_R + 2] != 0.0, s[WHEEL_R + 3], s[WHEEL_R + 4], s[WHEEL_R + 5])
     tc = traction.step(
         p_tc, left, right, v_x, a_x, yaw_rate, wheel_left, wheel_right, shaft_left, shaft_right,
         0.5 * (last_t_sum + last_delta_tw), 0.5 * (last_t_sum - last_delta_tw), dt,
     )  # fmt: skip
-    s[WHEEL_L], s[WHEEL_L + 1], s[WHEEL_L + 2], s[WHEEL_L + 3], s[WHEEL_L + 4] = tc[0], tc[1], tc[2], tc[3], tc[4]
-    s[WHEEL_R], s[WHEEL_R + 1], s[WHEEL_R + 2], s[WHEEL_R + 3], s[WHEEL_R + 4] = tc[5], tc[6], tc[7], tc[8], tc[9]
-    lim_l, lim_r = tc[14], tc[15]
+    s[WHEEL_L], s[WHEEL_L + 1], s[WHEEL_L + 2], s[WHEEL_L + 3], s[WHEEL_L + 4], s[WHEEL_L + 5] = tc[:6]
+    s[WHEEL_R], s[WHEEL_R + 1], s[WHEEL_R + 2], s[WHEEL_R + 3], s[WHEEL_R + 4], s[WHEEL_R + 5] = tc[6:12]
+    lim_l, lim_r = tc[16], tc[17]
     if mode == _SAFE_CODE:
         i_w = p_alloc[closedform.I_W]
         u = i_w * max(s[LAST] - ramp, 0.0)
@@ -171,9 +182,17 @@ def control_step(
         launch = mode == _LOCK_CODE or abs(v_x) < yaw_speed
         drive_max = traction.drive_limit(lim_l, lim_r, d_req)
         drive_t = t_sum if launch else min(t_sum, drive_max)
+        engaging = math.nan  # 2B before the plates stick: their own torque (eq. 46)
+        if mode == _LOCK_CODE:
+            f_n, locked = (normal_force_c1, locked_c1) if clutch == _C1_CODE else (normal_force_c2, locked_c2)
+            if math.isfinite(f_n) and locked:
+                clutch_limit = closedform.lock_capacity(p_alloc, f_n)  # what the stuck plates hold (eqs. 41, 49)
+            elif math.isfinite(f_n):
+                engaging = closedform.engaging_torque(p_alloc, f_n, slip)
         a = closedform.allocate(
-            p_alloc, drive_t, d_req, mode, clutch, omega_m_left, omega_m_right, slip, lim_l, lim_r, clutch_limit
-        )
+            p_alloc, drive_t, d_req, mode, clutch, omega_m_left, omega_m_right, slip, lim_l, lim_r, clutch_limit,
+            engaging,
+        )  # fmt: skip
     s[LAST], s[LAST + 1], s[LAST + 2], s[LAST + 3] = a[0], a[1], a[2], a[3]
     s[LAST + 4], s[LAST + 5], s[LAST + 6], s[LAST + 7] = a[4], a[5], a[6], a[7]
     f1, f2, n1, n2, lock1, lock2 = clutchcmd.step(
@@ -184,7 +203,7 @@ def control_step(
     s[REACH] = mode2a
     return (
         a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], n1, n2, lock1, lock2, r_ref, r_lin, error, d_req,
-        tc[10], tc[11], tc[12], tc[13], lim_l, lim_r, mode1, mode2a,
+        tc[12], tc[13], tc[14], tc[15], lim_l, lim_r, mode1, mode2a,
     )  # fmt: skip
 
 
@@ -204,7 +223,7 @@ class ControlStep:
         self.last_ns: int | None = None
         self.state = state = np.zeros(N_STATE, dtype=np.float64)
         wheel = traction.WheelSlip()
-        state[WHEEL_L : WHEEL_L + 5] = state[WHEEL_R : WHEEL_R + 5] = tuple(wheel)
+        state[WHEEL_L : WHEEL_L + 6] = state[WHEEL_R : WHEEL_R + 6] = tuple(wheel)
         state[LAST : LAST + 8] = self.allocator.allocate(0.0, 0.0, Mode.SAFE, Clutch.NONE, 0.0, 0.0)
         self._params = (self.allocator.p, self.controller.p, self.traction.p, self.commander.p)
         self._timeout_ns = round(p.mode_timeout / NS)
@@ -212,7 +231,7 @@ class ControlStep:
         self._yaw_speed = p.yaw_control.min_speed
         self._clock = clock
         # compile (or load from numba's cache) now, not within the first 1 kHz step
-        control_step(*self._params, state.copy(), 0, 0, 0.0, 0.0, 0.0, math.inf, *[0.0] * 13)
+        control_step(*self._params, state.copy(), 0, 0, 0.0, 0.0, 0.0, math.inf, *[0.0] * 15, False, False)
 
     def mode_received(self, stamp_ns: int, mode: Mode, clutch: Clutch) -> None:
         """A ModeState stamped ``stamp_ns``: in force from the first step after it."""
@@ -235,13 +254,18 @@ class ControlStep:
         wheel_right: float,
         shaft_left: float,
         shaft_right: float,
+        normal_force_c1: float = math.nan,
+        normal_force_c2: float = math.nan,
+        locked_c1: bool = False,
+        locked_c2: bool = False,
     ) -> StepResult:
         """The control step stamped ``now_ns``.
 
         Inputs (REP 103 signs, SI units): road-wheel angle δ_f (rad), the driver's T_Σ* (N·m),
         v_x (m/s), the measured yaw rate (rad/s), the motor speeds (rad/s), the clutch slips
-        Δω_c1, Δω_c2 (eq. 47, rad/s), a_x (m/s²), the rear wheel speeds ω_wL, ω_wR (rad/s) and
-        half-shaft torques T_sL, T_sR (eq. 43, N·m).
+        Δω_c1, Δω_c2 (eq. 47, rad/s), a_x (m/s²), the rear wheel speeds ω_wL, ω_wR (rad/s),
+        half-shaft torques T_sL, T_sR (eq. 43, N·m) and the clutches' measured normal forces F_N
+        (N; NaN: not measured) and lock states.
         """
         modes = self.modes
         while modes and modes[0][0] < now_ns:
@@ -258,7 +282,7 @@ class ControlStep:
         out = control_step(
             *self._params, self.state, int(mode), int(clutch), dt, self._ramp * dt, self._yaw_speed, cap, steer,
             t_sum, v_x, yaw_rate, omega_m_left, omega_m_right, slip_c1, slip_c2, a_x, wheel_left, wheel_right,
-            shaft_left, shaft_right,
+            shaft_left, shaft_right, normal_force_c1, normal_force_c2, locked_c1, locked_c2,
         )  # fmt: skip
         solve = clock() - start if clock is not None else 0.0
         return StepResult(

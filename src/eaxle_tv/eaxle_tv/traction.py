@@ -32,8 +32,14 @@ s = ω_w R_w − V exceeds s*, a PI on the excess (the wheel's speed responds to
 integrator, J ω̇_w = T_w − R_w F_x) bounds the torque: I ← I − k_i (s − s*) Δt, T_w,max =
 max(0, I − k_p (s − s*)), started bumplessly at the torque the wheel carried (I = T_w). At the
 limit I settles on the torque the road carries at κ_max plus what accelerates the wheel. Once the
-bound stands ``release_margin`` above the wheel's torque while s < s* (the driver asks less than
-the road carries) the limit is lifted (T_w,max = ∞).
+bound the last allocation was given stood ``release_margin`` above the torque it gave the wheel
+while s < s* (the limit did not bind: the driver asks less than the road carries) the limit is
+lifted (T_w,max = ∞). The comparison is with that step's bound, not the new one: as the slip falls
+back below s* the proportional term raises the bound by k_p·|s − s*| within one step, and read
+against the torque the old bound allowed that looked like a request below the limit; behind the
+locked pair of Mode 2B (both motors, the overdriven wheel and the lock's inertia on one tire) the
+lifted limit let the whole aggregated torque onto a wheel already at its slip limit, which spun it
+onto the falling side of the Magic Formula for ≈ 0.1 s at every release.
 """
 
 from __future__ import annotations
@@ -86,6 +92,7 @@ class WheelSlip(NamedTuple):
     limited: bool = False
     wheel_speed: float = math.nan  # ω_w of the last step, rad/s (NaN: none yet)
     friction: float = 0.0  # μ̂, the friction the wheel uses (low-passed), 1
+    bound: float = math.inf  # T_w,max given to the last allocation, N·m (∞: not limited)
 
 
 class TractionState(NamedTuple):
@@ -138,7 +145,7 @@ def parameters(vehicle: VehicleModel, p: TractionParams) -> NDArray[np.float64]:
 
 
 #: One wheel after a step: the :class:`WheelSlip` fields, then T_w,max and κ'.
-Wheel = tuple[float, float, bool, float, float, float, float]
+Wheel = tuple[float, float, bool, float, float, float, float, float]
 
 
 @_compiled
@@ -149,6 +156,7 @@ def wheel_step(
     limited_last: bool,
     wheel_speed: float,
     friction_last: float,
+    bound_last: float,
     ground_speed: float,
     omega_w: float,
     t_s: float,
@@ -160,7 +168,9 @@ def wheel_step(
     sigma = p[SIGMA]
     if not (math.isfinite(omega_w) and math.isfinite(t_w) and math.isfinite(t_s)):
         bound = integral_last if limited_last else math.inf
-        return deflection, integral_last, limited_last, wheel_speed, friction_last, bound, deflection / sigma
+        return (
+            deflection, integral_last, limited_last, wheel_speed, friction_last, bound_last, bound, deflection / sigma
+        )
     r = p[RADIUS]
     slip_speed = omega_w * r - ground_speed
     rate = abs(ground_speed) / sigma  # 1/s, the observer's relaxation
@@ -184,25 +194,28 @@ def wheel_step(
     if limited:
         integral = max(0.0, integral - p[KI] * excess * dt)
         bound = max(0.0, integral - p[KP] * excess)
-        if excess < 0.0 and bound > t_w + p[RELEASE]:
-            limited = False  # the road carries more than is asked
+        if excess < 0.0 and bound_last > t_w + p[RELEASE]:
+            limited = False  # the last bound did not bind: the road carries more than is asked
     if not limited:
-        return u, 0.0, False, omega_w, friction, math.inf, kappa
-    return u, integral, True, omega_w, friction, bound, kappa
+        return u, 0.0, False, omega_w, friction, math.inf, math.inf, kappa
+    return u, integral, True, omega_w, friction, bound, bound, kappa
 
 
 #: Both wheels after a step: the left and the right :class:`WheelSlip` fields, then the
 #: :class:`TractionOutput` fields.
 Step = tuple[
-    float, float, bool, float, float, float, float, bool, float, float, float, float, float, float, float, float
-]
+    float, float, bool, float, float, float, float, float, bool, float, float, float,
+    float, float, float, float, float, float,
+]  # fmt: skip
+#: One wheel's :class:`WheelSlip` fields.
+Slip = tuple[float, float, bool, float, float, float]
 
 
 @_compiled
 def step(
     p: NDArray[np.float64],
-    left: tuple[float, float, bool, float, float],
-    right: tuple[float, float, bool, float, float],
+    left: Slip,
+    right: Slip,
     v_x: float,
     a_x: float,
     yaw_rate: float,
@@ -220,20 +233,20 @@ def step(
         lim_l = left[1] if left[2] else math.inf
         lim_r = right[1] if right[2] else math.inf
         return (
-            left[0], left[1], left[2], left[3], left[4], right[0], right[1], right[2], right[3], right[4],
-            left[0] / sigma, right[0] / sigma, left[4], right[4], lim_l, lim_r,
+            left[0], left[1], left[2], left[3], left[4], left[5], right[0], right[1], right[2], right[3], right[4],
+            right[5], left[0] / sigma, right[0] / sigma, left[4], right[4], lim_l, lim_r,
         )  # fmt: skip
     turn = yaw_rate * p[HALF_TRACK]
     load = max(p[LOAD_STATIC] + p[LOAD_PER_ACCEL] * (a_x if math.isfinite(a_x) else 0.0), 1.0)
-    u_l, i_l, on_l, w_l, f_l, lim_l, k_l = wheel_step(
-        p, left[0], left[1], left[2], left[3], left[4], v_x - turn, omega_left, shaft_left, load,
+    u_l, i_l, on_l, w_l, f_l, b_l, lim_l, k_l = wheel_step(
+        p, left[0], left[1], left[2], left[3], left[4], left[5], v_x - turn, omega_left, shaft_left, load,
         wheel_torque_left, dt,
     )  # fmt: skip
-    u_r, i_r, on_r, w_r, f_r, lim_r, k_r = wheel_step(
-        p, right[0], right[1], right[2], right[3], right[4], v_x + turn, omega_right, shaft_right, load,
+    u_r, i_r, on_r, w_r, f_r, b_r, lim_r, k_r = wheel_step(
+        p, right[0], right[1], right[2], right[3], right[4], right[5], v_x + turn, omega_right, shaft_right, load,
         wheel_torque_right, dt,
     )  # fmt: skip
-    return u_l, i_l, on_l, w_l, f_l, u_r, i_r, on_r, w_r, f_r, k_l, k_r, f_l, f_r, lim_l, lim_r
+    return u_l, i_l, on_l, w_l, f_l, b_l, u_r, i_r, on_r, w_r, f_r, b_r, k_l, k_r, f_l, f_r, lim_l, lim_r
 
 
 @_compiled
@@ -269,5 +282,5 @@ class TractionControl:
             self.p, state.left, state.right, v_x, a_x, yaw_rate, omega_w[0], omega_w[1],
             shaft_torque[0], shaft_torque[1], wheel_torque[0], wheel_torque[1], dt,
         )  # fmt: skip
-        left, right = WheelSlip._make(out[:5]), WheelSlip._make(out[5:10])
-        return TractionState(left, right), TractionOutput._make(out[10:])
+        left, right = WheelSlip._make(out[:6]), WheelSlip._make(out[6:12])
+        return TractionState(left, right), TractionOutput._make(out[12:])
