@@ -2,7 +2,8 @@
 
 The graph of ``eaxle run``: plant ``sim``, ``supervisor``, ``allocator`` and the CAN ``bridge``
 (mirroring its frames on /eaxle/can/tx while recording). Prints ``figure <name> <value> <unit>``
-lines and where the time of a simulated millisecond goes, node by node.
+lines and where the time of a simulated millisecond goes, node by node, unrecorded and recorded
+(the recorder's own work, its sinks, serialization, chunks and file, counted apart).
 """
 
 from __future__ import annotations
@@ -18,8 +19,12 @@ from typing import Any
 
 from eaxle_bringup import scenarios
 from eaxle_bringup.closedloop import RunConfig, build
+from eaxle_runtime import cdr, mcapwriter, recorder
 
 SCENARIO = "scenario2_80kmh_5deg"
+RECORDER = "recorder (keep, serialize, chunk, write)"
+#: the recorder's code: its module, the MCAP writer and the serializers cdr.py generates
+RECORDER_FILES = frozenset({recorder.__file__, mcapwriter.__file__, cdr.__file__})
 DURATION = 28.0  # s: the step at 20 s and the paper's window t ∈ [24, 28] s
 
 
@@ -36,16 +41,17 @@ def rtf(record: Path | None) -> float:
     return result.t_end / (time.perf_counter() - t0)
 
 
-def per_node(seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
-    """µs of CPU per simulated ms spent in each node's callbacks (timers and subscriptions), unrecorded.
+def per_node(record: Path | None = None, seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
+    """µs of CPU per simulated ms spent in each node's callbacks (timers and subscriptions), and the recorder's.
 
     Sampled, not wrapped: every ``interval`` s of the process's CPU time (``ITIMER_PROF``) the
-    sample goes to the node whose callback is on the Python stack, else to the graph (queue,
-    timers, dispatch); the run's CPU time is shared out in proportion. A wrapper's clock reads
-    would cost more than many small callbacks do, and wall time counts the other jobs on a loaded
-    machine.
+    sample goes to the recorder if its code is running (innermost on the Python stack: the sinks
+    run inside the publishing node's callback), else to the node whose callback is on the stack,
+    else to the graph (queue, timers, dispatch); the run's CPU time is shared out in proportion. A
+    wrapper's clock reads would cost more than many small callbacks do, and wall time counts the
+    other jobs on a loaded machine.
     """
-    graph, _ = build(config(None))
+    graph, _ = build(config(record))
     owner: dict[CodeType, str] = {}
 
     def note(node: str, fn: Callable[..., Any]) -> Callable[..., Any]:
@@ -59,7 +65,9 @@ def per_node(seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
 
     def sample(signum: int, frame: FrameType | None) -> None:
         while frame is not None:
-            node = owner.get(frame.f_code)
+            code = frame.f_code
+            node = RECORDER if code.co_filename in RECORDER_FILES or code.co_filename.startswith("<cdr ") else None
+            node = node or owner.get(code)
             if node is not None:
                 samples[node] += 1
                 return
@@ -90,8 +98,16 @@ def main() -> None:
     print(f"figure graph_rtf_scenario2 {plain:.1f} x")
     print(f"figure graph_rtf_recorded {recorded:.1f} x")
     print(f"figure graph_us_per_sim_ms {1e3 / plain:.1f} us")
+    print(f"figure graph_recording_us_per_sim_ms {1e3 / recorded - 1e3 / plain:.1f} us")
+    print("unrecorded:")
     for node, us in sorted(per_node().items(), key=lambda kv: -kv[1]):
-        print(f"  {node:<34} {us:6.1f} µs of CPU per simulated ms")
+        print(f"  {node:<40} {us:6.1f} µs of CPU per simulated ms")
+    with tempfile.TemporaryDirectory() as tmp:
+        shares = per_node(Path(tmp) / "bag")
+    print("recorded:")
+    for node, us in sorted(shares.items(), key=lambda kv: -kv[1]):
+        print(f"  {node:<40} {us:6.1f} µs of CPU per simulated ms")
+    print(f"figure graph_recorder_us_per_sim_ms {shares.get(RECORDER, 0.0):.1f} us")
 
 
 if __name__ == "__main__":

@@ -6,9 +6,10 @@ records as soon as they are added, then chunks of message records (grouped by ch
 followed by its message indexes; at :meth:`McapWriter.close` the data end, the summary (schemas,
 channels, chunk indexes, metadata indexes, statistics, summary offsets) and the footer.
 
-Every record goes to the file with one ``os.write`` when it is complete, so the operating system
-holds it even if the process is killed the next instant (SIGKILL, the OOM killer): a killed writer
-loses only the messages it had not yet handed over in a chunk. :mod:`eaxle_runtime.bagrecover`
+Every record goes to the file with one system call (``os.write``, or ``os.writev`` of a chunk's
+parts: its head, each channel's records, its message indexes) when it is complete, so the
+operating system holds it even if the process is killed the next instant (SIGKILL, the OOM
+killer): a killed writer loses only the messages it had not yet handed over in a chunk. :mod:`eaxle_runtime.bagrecover`
 rebuilds the summary of such a file. With ``sync`` a background thread asks the disk to store
 what was written (``fdatasync``) as soon as its previous request finished, so a power cut loses at
 most what was written during the last two of those requests (a few milliseconds here). Chunks
@@ -35,6 +36,8 @@ _MESSAGE_PREFIX = struct.Struct("<BQHI")
 _TIMES = struct.Struct("<QQ")
 _RECORD = struct.Struct("<BQ")
 _U16, _U32, _U64 = struct.Struct("<H"), struct.Struct("<I"), struct.Struct("<Q")
+#: the most buffers one ``os.writev`` takes (POSIX IOV_MAX; Linux: 1024)
+_IOV_MAX = 1024
 
 
 def record(opcode: int, body: bytes) -> bytes:
@@ -118,14 +121,19 @@ class McapWriter:
             os.close(self._fd)
             raise
 
-    def _write(self, data: bytes) -> int:
-        """Append ``data``; the file offset where it starts."""
+    def _write(self, *parts: bytes) -> int:
+        """Append ``parts`` one after the other, in one system call; the file offset where they start."""
         at = self._offset
-        view = memoryview(data)
-        while view:
-            n = os.write(self._fd, view)
-            view = view[n:]
-        self._offset += len(data)
+        size = sum(map(len, parts))
+        if len(parts) == 1 or len(parts) > _IOV_MAX:
+            done, rest = 0, memoryview(b"".join(parts))
+        else:
+            done = os.writev(self._fd, parts)  # no copy of a chunk's parts into one buffer
+            rest = memoryview(b"".join(parts))[done:] if done < size else memoryview(b"")
+        while rest:  # what the call did not take (a full disk: the next call fails)
+            n = os.write(self._fd, rest)
+            rest = rest[n:]
+        self._offset += size
         if self._syncer is not None:
             self._syncer.wanted.set()
         return at
@@ -182,7 +190,10 @@ class McapWriter:
                 offsets: Iterable[int] = range(base, base + len(blob), first)
             else:
                 offsets = itertools.accumulate(map(len, records[:-1]), initial=base)
-            body = struct.pack(f"<{2 * n}Q", *itertools.chain.from_iterable(zip(times, offsets, strict=True)))
+            pairs: list[int] = [0] * (2 * n)  # (log time, offset) per message, interleaved without a loop
+            pairs[::2] = times
+            pairs[1::2] = offsets
+            body = struct.pack(f"<{2 * n}Q", *pairs)
             rec = _RECORD.pack(OP_MESSAGE_INDEX, 2 + 4 + len(body)) + _U16.pack(cid) + _U32.pack(len(body)) + body
             positions.append((cid, at))
             indexes.append(rec)
@@ -190,7 +201,7 @@ class McapWriter:
             base += len(blob)
             self.counts[cid] = self.counts.get(cid, 0) + n
         index_bytes = b"".join(indexes)
-        start = self._write(b"".join((chunk, *blobs, index_bytes)))
+        start = self._write(chunk, *blobs, index_bytes)
         offsets_map = b"".join(_U16.pack(cid) + _U64.pack(start + rel) for cid, rel in positions)
         self._chunk_indexes.append(
             record(

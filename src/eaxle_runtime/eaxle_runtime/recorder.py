@@ -4,9 +4,14 @@ It writes what ``ros2 bag record -s mcap`` writes: a bag folder with ``metadata.
 and one uncompressed MCAP file, CDR messages, ros2msg schemas, each channel's offered QoS and RIHS01
 type hash, stamped in simulated time (README.md, "Recording and crashes").
 
-Cheap: each message is serialized, with its MCAP record framing, by one compiled ``struct`` call
-(:mod:`eaxle_runtime.cdr`) as it is published, and the records of 50 ms of simulated time go to
-the file as one chunk with its message indexes (:mod:`eaxle_runtime.mcapwriter`).
+Cheap: a published message is only kept (with its time) until its chunk is written; then each
+topic's messages are serialized in one loop, each with its MCAP record framing by one compiled
+``struct`` call (:mod:`eaxle_runtime.cdr`), and the records of 50 ms of simulated time go to the
+file as one chunk with its message indexes (:mod:`eaxle_runtime.mcapwriter`). Serializing a
+topic's messages together, away from the nodes' code, costs less than half of serializing each
+as it is published (the loop's code and data stay in the processor's caches). A message is a
+value (the embedded graph's contract, ``src/eaxle_runtime/README.md``): nobody changes it after
+it is published, so the bytes are those of the message when it was published.
 
 Crash-safe: the run information (:meth:`Recorder.set_custom_data`) is an MCAP metadata record
 written the moment it is set, and a chunk is written at least every :attr:`Recorder.FLUSH_NS` of
@@ -56,6 +61,42 @@ def library() -> str:
 def _record_head(channel_id: int) -> Head:
     """The MCAP message record framing of ``channel_id``: opcode, length, channel, sequence, then both times."""
     return Head(lambda size: message_prefix(channel_id, size), "QQ")
+
+
+@dataclasses.dataclass
+class _Pending:
+    """One channel's messages and their times since the last chunk, and its record serializer."""
+
+    channel_id: int
+    topic: str
+    serialize: Callable[..., bytes]  # serialize(msg, log time, publish time): the whole MCAP record
+    messages: list[Any] = dataclasses.field(default_factory=list)
+    times: list[int] = dataclasses.field(default_factory=list)
+
+    def records(self, refused: list[str]) -> tuple[int, list[bytes], list[int]]:
+        """The channel id, the records and their log times; a message that cannot be serialized is left out.
+
+        Such a message (a value ``struct`` refuses, e.g. None for a float) is named in ``refused``;
+        the per-topic counts then tell that the bag lacks it.
+        """
+        times = self.times
+        try:
+            return self.channel_id, list(map(self.serialize, self.messages, times, times)), times
+        except Exception:  # find which; the others are written
+            pass
+        kept: tuple[list[bytes], list[int]] = ([], [])
+        for msg, t_ns in zip(self.messages, times, strict=True):
+            try:
+                kept[0].append(self.serialize(msg, t_ns, t_ns))
+            except Exception as exc:  # any error of a bad value, reported by the recorder
+                refused.append(f"the {self.topic} message at t = {t_ns} ns: {type(exc).__name__}: {exc}")
+                continue
+            kept[1].append(t_ns)
+        return self.channel_id, *kept
+
+    def clear(self) -> None:
+        self.messages.clear()
+        self.times.clear()
 
 
 @dataclasses.dataclass
@@ -112,11 +153,12 @@ class Recorder:
         self._sinks: list[tuple[Any, Callable[[int, Any], None]]] = []  # (topic, this recorder's sink on it)
         self._entries: list[tuple[str, str, dict[str, Any], str]] = []  # name, type, QoS profile, hash
         self._schemas: dict[str, int] = {}
-        self._pending: list[tuple[int, list[bytes], list[int]]] = []  # per channel: records, log times
+        self._pending: list[_Pending] = []  # per channel, in channel id order
         self._deadline = self.FLUSH_NS
         self._custom: dict[str, str] = {}
         self._graph: Any = None
         self._failure: OSError | None = None
+        self._refused: list[str] = []  # the messages that could not be serialized
         self._closed = False
         self.counts: list[TopicCount] = []
         atexit.register(self._at_exit)  # a bag left open by an error still gets finalized
@@ -169,18 +211,16 @@ class Recorder:
             raise RecorderError(f"{self.file}: cannot write: {exc.strerror or exc}") from exc
         self._topics.append(top)
         self._entries.append((top.name, top.typename, profile, type_hash))
-        pending: tuple[int, list[bytes], list[int]] = (channel_id, [], [])
-        self._pending.append(pending)
         serialize = compile_serializer(self.types.store, top.typename, _record_head(channel_id))
-        sink = self._sink(serialize, pending[1].append, pending[2].append)
+        pending = _Pending(channel_id, top.name, serialize)
+        self._pending.append(pending)
+        sink = self._sink(pending.messages.append, pending.times.append)
         self._sinks.append((top, sink))
         top.add_sink(sink)
 
-    def _sink(
-        self, serialize: Callable[..., bytes], keep: Callable[[bytes], None], stamp: Callable[[int], None]
-    ) -> Callable[[int, Any], None]:
+    def _sink(self, keep: Callable[[Any], None], stamp: Callable[[int], None]) -> Callable[[int, Any], None]:
         def sink(t_ns: int, msg: Any) -> None:
-            keep(serialize(msg, t_ns, t_ns))
+            keep(msg)
             stamp(t_ns)
             if t_ns >= self._deadline:
                 self._flush(t_ns)
@@ -188,19 +228,25 @@ class Recorder:
         return sink
 
     def _flush(self, t_ns: int | None = None) -> None:
-        """Write the pending records as one chunk (``t_ns``: the time of the last of them)."""
+        """Write the pending messages as one chunk (``t_ns``: the time of the last of them).
+
+        From a sink (``t_ns`` given), a message that could not be serialized stops the run here:
+        :class:`RecorderError` names it (the publishing callback fails, as it would have
+        serializing the message itself).
+        """
         if t_ns is not None:
             self._deadline = t_ns + self.FLUSH_NS
-        if self._failure is not None:
-            return
+        refused = len(self._refused)
         try:
-            self._mcap.write_chunk(self._pending)
+            if self._failure is None:
+                self._mcap.write_chunk([pending.records(self._refused) for pending in self._pending])
         except OSError as exc:
             self._fail(exc)
         finally:
-            for _, records, times in self._pending:
-                records.clear()
-                times.clear()
+            for pending in self._pending:
+                pending.clear()
+        if t_ns is not None and len(self._refused) > refused:
+            raise RecorderError(f"{self.file}: cannot serialize {'; '.join(self._refused[refused:])}")
 
     def _fail(self, exc: OSError) -> None:
         """Writing failed (a full disk): stop recording and stop the run; :meth:`close` reports it."""
@@ -280,7 +326,8 @@ class Recorder:
             lines = ", ".join(
                 f"{c.topic} published {c.published} recorded {c.recorded} in bag {c.in_metadata}" for c in bad
             )
-            raise RecorderError(f"{self.path}: messages lost: {lines}")
+            why = f" (cannot serialize {'; '.join(self._refused)})" if self._refused else ""
+            raise RecorderError(f"{self.path}: messages lost: {lines}{why}")
         return counts
 
     def summary(self) -> str:

@@ -23,6 +23,7 @@ from rosbags.rosbag2 import Reader
 
 from eaxle_runtime import mcapwriter
 from eaxle_runtime.graph import CallbackError, Graph, RunResult
+from eaxle_runtime.messages import Clock, Time
 from eaxle_runtime.recorder import Recorder, RecorderError
 
 from .nodes import Echo, Failing, Server, Ticker
@@ -208,6 +209,23 @@ def test_bag_is_finalized_after_a_node_error(tmp_path: Path) -> None:
         assert {c.topic: c.msgcount for c in reader.connections} == {"/a": 11, "/b": 11}
 
 
+def test_a_message_that_cannot_be_serialized_stops_the_run_and_the_others_are_kept(tmp_path: Path) -> None:
+    """Serialized with its chunk, a bad value stops the run at that chunk, named; the bag holds the rest."""
+    bag = tmp_path / "bag"
+    g, _ = recorded_graph(bag, {"ticker.period": 0.001})
+    g.add(Ticker)
+    g.run(until=0.01)
+    g.publish("/a", Clock(clock=Time(sec=2**40)))  # beyond CDR's int32 seconds
+    with pytest.raises(CallbackError, match=r"node 'ticker'.*cannot serialize the /a message at t = 10000000 ns"):
+        g.run(until=1.0)
+    assert g.now_ns == Recorder.FLUSH_NS  # the first chunk's deadline: the run stopped there
+    with pytest.raises(RecorderError, match=r"messages lost: /a published 51 recorded 50 in bag 50 \(cannot serialize"):
+        g.close()
+    with Reader(bag) as reader:
+        stamps = [stamp_ns(g.types.store.deserialize_cdr(raw, c.msgtype)) for c, _, raw in reader.messages()]
+    assert stamps == [k * 1_000_000 for k in range(1, 51)]
+
+
 def test_only_the_given_topics(tmp_path: Path) -> None:
     bag = tmp_path / "bag"
     g = Graph()
@@ -287,17 +305,25 @@ def test_sigkill_loses_at_most_100_ms_and_keeps_the_run_information(tmp_path: Pa
 def test_a_full_disk_stops_the_run_with_one_clear_error(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     bag = tmp_path / "bag"
     g, _ = recorded_graph(bag, {"ticker.period": 0.001})
-    real_write = os.write
+    real_write, real_writev = os.write, os.writev
     chunks = []
 
-    def write(fd: int, data: Any) -> int:
+    def full(data: Any) -> None:
         if bytes(data[:1]) == bytes([mcapwriter.OP_CHUNK]):
             chunks.append(len(data))
             if len(chunks) > 3:
                 raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    def write(fd: int, data: Any) -> int:
+        full(data)
         return real_write(fd, data)
 
-    monkeypatch.setattr(os, "write", write)  # the writer's os.write: one call per chunk
+    def writev(fd: int, buffers: Any) -> int:
+        full(buffers[0])
+        return real_writev(fd, buffers)
+
+    monkeypatch.setattr(os, "write", write)  # the writer's system calls: one per chunk
+    monkeypatch.setattr(os, "writev", writev)
     g.add(Ticker)
     result = g.run(until=10.0)
     assert result.stop_reason == "the bag writer failed: No space left on device"
