@@ -2,8 +2,10 @@
 
 The graph of ``eaxle run``: plant ``sim``, ``supervisor``, ``allocator`` and the CAN ``bridge``
 (mirroring its frames on /eaxle/can/tx while recording). Prints ``figure <name> <value> <unit>``
-lines and where the time of a simulated millisecond goes, node by node, unrecorded and recorded
-(the recorder's own work, its sinks, serialization, chunks and file, counted apart).
+lines: the real-time factors (best of three runs each, interleaved), the graph thread's CPU per
+simulated millisecond (least of three) and what recording adds to it, and where the time of a
+simulated millisecond goes, node by node, unrecorded and recorded (the recorder's own work, its
+sinks, serialization, chunks and file, counted apart; the bridge's mirror stays the bridge's).
 """
 
 from __future__ import annotations
@@ -32,13 +34,17 @@ def config(record: Path | None) -> RunConfig:
     return RunConfig(scenario=scenarios.resolve(SCENARIO), mode="2A", clutch="C1", record=record, duration=DURATION)
 
 
-def rtf(record: Path | None) -> float:
-    """Simulated seconds per wall second, bag finalization included."""
+def run(record: Path | None) -> tuple[float, float]:
+    """Simulated seconds per wall second, and µs of the graph thread's CPU per simulated ms; bag finalization included.
+
+    The CPU time is the thread's own (not the fdatasync thread's, nor the other jobs'): on a shared
+    machine it varies far less than wall time.
+    """
     graph, _ = build(config(record))
-    t0 = time.perf_counter()
+    t0, cpu = time.perf_counter(), time.thread_time()
     with graph:
         result = graph.run()
-    return result.t_end / (time.perf_counter() - t0)
+    return result.t_end / (time.perf_counter() - t0), (time.thread_time() - cpu) / result.t_end * 1e3
 
 
 def per_node(record: Path | None = None, seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
@@ -92,13 +98,19 @@ def per_node(record: Path | None = None, seconds: float = 6.0, interval: float =
 
 def main() -> None:
     build(config(None))[0].close()  # warm the numba cache
-    plain = max(rtf(None) for _ in range(2))
+    runs: dict[bool, list[tuple[float, float]]] = {False: [], True: []}
     with tempfile.TemporaryDirectory() as tmp:
-        recorded = max(rtf(Path(tmp) / f"bag{i}") for i in range(2))
+        for i in range(3):  # interleaved, so both see the same load
+            runs[False].append(run(None))
+            runs[True].append(run(Path(tmp) / f"bag{i}"))
+    plain, recorded = (max(rtf for rtf, _ in runs[r]) for r in (False, True))
+    cpu_plain, cpu_recorded = (min(cpu for _, cpu in runs[r]) for r in (False, True))
     print(f"figure graph_rtf_scenario2 {plain:.1f} x")
     print(f"figure graph_rtf_recorded {recorded:.1f} x")
     print(f"figure graph_us_per_sim_ms {1e3 / plain:.1f} us")
-    print(f"figure graph_recording_us_per_sim_ms {1e3 / recorded - 1e3 / plain:.1f} us")
+    print(f"figure graph_cpu_us_per_sim_ms {cpu_plain:.1f} us")
+    print(f"figure graph_recorded_cpu_us_per_sim_ms {cpu_recorded:.1f} us")
+    print(f"figure graph_recording_cpu_us_per_sim_ms {cpu_recorded - cpu_plain:.1f} us")
     print("unrecorded:")
     for node, us in sorted(per_node().items(), key=lambda kv: -kv[1]):
         print(f"  {node:<40} {us:6.1f} µs of CPU per simulated ms")

@@ -11,7 +11,8 @@ Semantics, exactly:
   response callback right after it.
 * Same inputs give bit-identical outputs: no threads, no wall clock in the data path.
 * A topic carries one message class (its ROS type); messages are values: a subscriber must not
-  change a message it received (every subscriber gets the same object).
+  change a message it received (every subscriber gets the same object), nor its publisher once it
+  is published (the recorder serializes it when it writes its chunk, up to 50 ms later).
 
 By default the run goes as fast as it can; ``realtime=True`` paces simulated time to the wall
 clock and counts overruns. A callback that raises stops the run with a :class:`CallbackError`

@@ -7,11 +7,11 @@ type hash, stamped in simulated time (README.md, "Recording and crashes").
 Cheap: a published message is only kept (with its time) until its chunk is written; then each
 topic's messages are serialized in one loop, each with its MCAP record framing by one compiled
 ``struct`` call (:mod:`eaxle_runtime.cdr`), and the records of 50 ms of simulated time go to the
-file as one chunk with its message indexes (:mod:`eaxle_runtime.mcapwriter`). Serializing a
-topic's messages together, away from the nodes' code, costs less than half of serializing each
-as it is published (the loop's code and data stay in the processor's caches). A message is a
-value (the embedded graph's contract, ``src/eaxle_runtime/README.md``): nobody changes it after
-it is published, so the bytes are those of the message when it was published.
+file as one chunk with its message indexes (:mod:`eaxle_runtime.mcapwriter`). In the running
+closed loop that costs the graph's thread about a third less than serializing each message as it
+is published, in between the nodes' code (README.md, "Tests and benchmarks"). A message is a value
+(the embedded graph's contract, ``src/eaxle_runtime/README.md``): nothing changes it once it is
+published, so the bytes are those of the message when it was published.
 
 Crash-safe: the run information (:meth:`Recorder.set_custom_data`) is an MCAP metadata record
 written the moment it is set, and a chunk is written at least every :attr:`Recorder.FLUSH_NS` of
