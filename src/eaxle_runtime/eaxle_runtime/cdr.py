@@ -7,9 +7,9 @@ classes, rosidl's, slotted dataclasses, ``SimpleNamespace``).
 
 * A **flat** type (primitives, strings, nested messages and fixed arrays of primitives; every eaxle
   message, ``can_msgs/Frame``, ``rosgraph_msgs/Clock``) is serialized by one generated function:
-  the leaf fields are read (the header's attribute by attribute, a long run of numbers by one
-  ``operator.attrgetter``), the strings encoded, and a ``struct.Struct`` chosen by the strings'
-  lengths (built once per length, with CDR's padding baked in) packs them.
+  the leaf fields are read attribute by attribute (loads the interpreter specializes to the
+  class's slots), the strings encoded, and a ``struct.Struct`` chosen by the strings' lengths
+  (built once per length, with CDR's padding baked in) packs them in one call.
 * Any other type (sequences, arrays of strings or messages, e.g. ``diagnostic_msgs/DiagnosticArray``)
   is written field run by field run into a bytearray, each run of primitives by one precompiled
   ``Struct`` picked by the current offset modulo 8.
@@ -134,11 +134,6 @@ def _string_format(pos: int, length: int) -> tuple[str, int]:
     return ("x" * pad) + f"I{length + 1}s", pos + pad + 4 + length + 1
 
 
-def _simple(leaf: _Leaf) -> bool:
-    """A leaf ``struct`` packs as it is read (no conversion)."""
-    return leaf.kind == "prim" and leaf.base != "byte"
-
-
 class _Access:
     """Python expressions reading leaves of ``msg``: nested messages are fetched once into locals."""
 
@@ -183,22 +178,20 @@ def _field_count(fmt: str) -> int:
 def _flat(typename: str, leaves: list[_Leaf], head: Head | None) -> Serializer:
     """The generated serializer of a type without sequences: one Struct per tuple of string lengths.
 
-    The leaves up to the last string are read attribute by attribute (nested messages fetched
-    once) into one ``pack``; a long tail of plain numbers after it is read by one attrgetter and
-    packed by a second Struct, without building an argument tuple in Python.
+    Every leaf is read by its own attribute load in the generated code (nested messages fetched
+    once into locals) and handed to one ``pack`` call as a positional argument: the interpreter
+    specializes each load to the message class's slot, which is quicker than one
+    ``operator.attrgetter`` over the fields and an argument tuple.
     """
     strings = [i for i, leaf in enumerate(leaves) if leaf.kind == "string"]
-    after = strings[-1] + 1 if strings else 0
-    split = bool(strings) and len(leaves) - after >= 4 and all(map(_simple, leaves[after:]))
-    front, tail = (leaves[:after], leaves[after:]) if split else (leaves, [])
     head_fields = head.fields if head else ""
 
-    def layout(lengths: tuple[int, ...]) -> tuple[Callable[..., bytes], bytes, Callable[..., bytes]]:
+    def layout(lengths: tuple[int, ...]) -> tuple[Callable[..., bytes], bytes]:
         parts: list[str] = []
         pos = 0
         run: list[_Leaf] = []
         given = dict(zip(strings, lengths, strict=True))
-        for i, leaf in enumerate(front):
+        for i, leaf in enumerate(leaves):
             if leaf.kind != "string":
                 run.append(leaf)
                 continue
@@ -209,19 +202,14 @@ def _flat(typename: str, leaves: list[_Leaf], head: Head | None) -> Serializer:
             parts.append(fmt)
         parts.append(_run_format(run, pos % 8))
         pos += struct.calcsize("<" + parts[-1])
-        rest = struct.Struct("<" + _run_format(tail, pos % 8))
-        constant = head.constant(4 + pos + rest.size) if head else b""
+        constant = head.constant(4 + pos) if head else b""
         whole = struct.Struct(f"<{len(constant)}s{head_fields}4s" + "".join(parts))
-        return whole.pack, constant, rest.pack
+        return whole.pack, constant
 
     env: dict[str, Any] = {"ENC": ENCAPSULATION_LE, "layout": layout, "cache": {}, "octet": _octet}
     names = [f"h{k}" for k in range(_field_count(head_fields))]
     access = _Access()
-    if not strings and all(map(_simple, leaves)) and len(leaves) > 1:
-        env["getter"] = operator.attrgetter(*(leaf.path for leaf in leaves))
-        args = ["*getter(msg)"]
-    else:
-        args = [_argument(leaf, access.expr(leaf.path), i) for i, leaf in enumerate(front)]
+    args = [_argument(leaf, access.expr(leaf.path), i) for i, leaf in enumerate(leaves)]
     access.lines.extend(f"    s{i} = {access.expr(leaves[i].path)}.encode()" for i in strings)
     lines = [f"def serialize(msg{''.join(', ' + n for n in names)}):", *access.lines]
     if strings:
@@ -231,16 +219,13 @@ def _flat(typename: str, leaves: list[_Leaf], head: Head | None) -> Serializer:
         lines += [
             f"    key = {key}",
             "    try:",
-            "        pack, constant, rest = cache[key]",
+            "        pack, constant = cache[key]",
             "    except KeyError:",
-            f"        pack, constant, rest = cache[key] = layout({'(key,)' if one else 'key'})",
+            f"        pack, constant = cache[key] = layout({'(key,)' if one else 'key'})",
         ]
     else:
-        env["pack"], env["constant"], _ = layout(())
+        env["pack"], env["constant"] = layout(())
     packed = f"pack(constant, {''.join(n + ', ' for n in names)}ENC, {', '.join(args)})"
-    if tail:
-        env["tail"] = operator.attrgetter(*(leaf.path for leaf in tail))
-        packed += " + rest(*tail(msg))"
     lines.append(f"    return {packed}")
     exec(compile("\n".join(lines) + "\n", f"<cdr {typename}>", "exec"), env)
     return env["serialize"]  # type: ignore[no-any-return]
