@@ -9,10 +9,11 @@ channels, chunk indexes, metadata indexes, statistics, summary offsets) and the 
 Every record goes to the file with one system call (``os.write``, or ``os.writev`` of a chunk's
 parts: its head, each channel's records, its message indexes) when it is complete, so the
 operating system holds it even if the process is killed the next instant (SIGKILL, the OOM
-killer): a killed writer loses only the messages it had not yet handed over in a chunk. :mod:`eaxle_runtime.bagrecover`
-rebuilds the summary of such a file. With ``sync`` a background thread asks the disk to store
-what was written (``fdatasync``) as soon as its previous request finished, so a power cut loses at
-most what was written during the last two of those requests (a few milliseconds here). Chunks
+killer): a killed writer loses only the messages it had not yet handed over in a chunk.
+:mod:`eaxle_runtime.bagrecover` rebuilds the summary of such a file. With ``sync`` a background
+thread asks the disk to store what was written (``fdatasync``) as soon as its previous request
+finished, so a power cut loses at most what was written during the last two of those requests (a
+few milliseconds here). Chunks
 carry the CRC-32 of their records, so a reader can tell a torn chunk from a whole one.
 """
 
