@@ -13,8 +13,8 @@ killer): a killed writer loses only the messages it had not yet handed over in a
 :mod:`eaxle_runtime.bagrecover` rebuilds the summary of such a file. With ``sync`` a background
 thread asks the disk to store what was written (``fdatasync``) as soon as its previous request
 finished, so a power cut loses at most what was written during the last two of those requests (a
-few milliseconds here). Chunks
-carry the CRC-32 of their records, so a reader can tell a torn chunk from a whole one.
+few milliseconds here). Chunks carry the CRC-32 of their records, so a reader can tell a torn
+chunk from a whole one.
 """
 
 from __future__ import annotations
