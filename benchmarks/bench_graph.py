@@ -2,7 +2,10 @@
 
 The graph of ``eaxle run``: plant ``sim``, ``supervisor``, ``allocator`` and the CAN ``bridge``
 (mirroring its frames on /eaxle/can/tx while recording). Prints ``figure <name> <value> <unit>``
-lines and where the time of a simulated millisecond goes, node by node.
+lines: the real-time factors (best of three runs each, interleaved), the graph thread's CPU per
+simulated millisecond (least of three) and what recording adds to it, and where the time of a
+simulated millisecond goes, node by node, unrecorded and recorded (the recorder's own work, its
+sinks, serialization, chunks and file, counted apart; the bridge's mirror stays the bridge's).
 """
 
 from __future__ import annotations
@@ -18,8 +21,12 @@ from typing import Any
 
 from eaxle_bringup import scenarios
 from eaxle_bringup.closedloop import RunConfig, build
+from eaxle_runtime import cdr, mcapwriter, recorder
 
 SCENARIO = "scenario2_80kmh_5deg"
+RECORDER = "recorder (keep, serialize, chunk, write)"
+#: the recorder's code: its module, the MCAP writer and the serializers cdr.py generates
+RECORDER_FILES = frozenset({recorder.__file__, mcapwriter.__file__, cdr.__file__})
 DURATION = 28.0  # s: the step at 20 s and the paper's window t ∈ [24, 28] s
 
 
@@ -27,25 +34,30 @@ def config(record: Path | None) -> RunConfig:
     return RunConfig(scenario=scenarios.resolve(SCENARIO), mode="2A", clutch="C1", record=record, duration=DURATION)
 
 
-def rtf(record: Path | None) -> float:
-    """Simulated seconds per wall second, bag finalization included."""
+def run(record: Path | None) -> tuple[float, float]:
+    """Simulated seconds per wall second, and µs of the graph thread's CPU per simulated ms; bag finalization included.
+
+    The CPU time is the thread's own (not the fdatasync thread's, nor the other jobs'): on a shared
+    machine it varies far less than wall time.
+    """
     graph, _ = build(config(record))
-    t0 = time.perf_counter()
+    t0, cpu = time.perf_counter(), time.thread_time()
     with graph:
         result = graph.run()
-    return result.t_end / (time.perf_counter() - t0)
+    return result.t_end / (time.perf_counter() - t0), (time.thread_time() - cpu) / result.t_end * 1e3
 
 
-def per_node(seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
-    """µs of CPU per simulated ms spent in each node's callbacks (timers and subscriptions), unrecorded.
+def per_node(record: Path | None = None, seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
+    """µs of CPU per simulated ms spent in each node's callbacks (timers and subscriptions), and the recorder's.
 
     Sampled, not wrapped: every ``interval`` s of the process's CPU time (``ITIMER_PROF``) the
-    sample goes to the node whose callback is on the Python stack, else to the graph (queue,
-    timers, dispatch); the run's CPU time is shared out in proportion. A wrapper's clock reads
-    would cost more than many small callbacks do, and wall time counts the other jobs on a loaded
-    machine.
+    sample goes to the recorder if its code is running (innermost on the Python stack: the sinks
+    run inside the publishing node's callback), else to the node whose callback is on the stack,
+    else to the graph (queue, timers, dispatch); the run's CPU time is shared out in proportion. A
+    wrapper's clock reads would cost more than many small callbacks do, and wall time counts the
+    other jobs on a loaded machine.
     """
-    graph, _ = build(config(None))
+    graph, _ = build(config(record))
     owner: dict[CodeType, str] = {}
 
     def note(node: str, fn: Callable[..., Any]) -> Callable[..., Any]:
@@ -59,7 +71,9 @@ def per_node(seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
 
     def sample(signum: int, frame: FrameType | None) -> None:
         while frame is not None:
-            node = owner.get(frame.f_code)
+            code = frame.f_code
+            node = RECORDER if code.co_filename in RECORDER_FILES or code.co_filename.startswith("<cdr ") else None
+            node = node or owner.get(code)
             if node is not None:
                 samples[node] += 1
                 return
@@ -84,14 +98,28 @@ def per_node(seconds: float = 6.0, interval: float = 2e-4) -> dict[str, float]:
 
 def main() -> None:
     build(config(None))[0].close()  # warm the numba cache
-    plain = max(rtf(None) for _ in range(2))
+    runs: dict[bool, list[tuple[float, float]]] = {False: [], True: []}
     with tempfile.TemporaryDirectory() as tmp:
-        recorded = max(rtf(Path(tmp) / f"bag{i}") for i in range(2))
+        for i in range(3):  # interleaved, so both see the same load
+            runs[False].append(run(None))
+            runs[True].append(run(Path(tmp) / f"bag{i}"))
+    plain, recorded = (max(rtf for rtf, _ in runs[r]) for r in (False, True))
+    cpu_plain, cpu_recorded = (min(cpu for _, cpu in runs[r]) for r in (False, True))
     print(f"figure graph_rtf_scenario2 {plain:.1f} x")
     print(f"figure graph_rtf_recorded {recorded:.1f} x")
     print(f"figure graph_us_per_sim_ms {1e3 / plain:.1f} us")
+    print(f"figure graph_cpu_us_per_sim_ms {cpu_plain:.1f} us")
+    print(f"figure graph_recorded_cpu_us_per_sim_ms {cpu_recorded:.1f} us")
+    print(f"figure graph_recording_cpu_us_per_sim_ms {cpu_recorded - cpu_plain:.1f} us")
+    print("unrecorded:")
     for node, us in sorted(per_node().items(), key=lambda kv: -kv[1]):
-        print(f"  {node:<34} {us:6.1f} µs of CPU per simulated ms")
+        print(f"  {node:<40} {us:6.1f} µs of CPU per simulated ms")
+    with tempfile.TemporaryDirectory() as tmp:
+        shares = per_node(Path(tmp) / "bag")
+    print("recorded:")
+    for node, us in sorted(shares.items(), key=lambda kv: -kv[1]):
+        print(f"  {node:<40} {us:6.1f} µs of CPU per simulated ms")
+    print(f"figure graph_recorder_us_per_sim_ms {shares.get(RECORDER, 0.0):.1f} us")
 
 
 if __name__ == "__main__":
