@@ -19,13 +19,15 @@ from __future__ import annotations
 
 import hashlib
 import inspect
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from types import ModuleType
 from typing import Any, TypeVar
 
 import numba
+import numpy as np
 from numba.core.caching import FunctionCache
 from numba.extending import register_jitable
+from numpy.typing import NDArray
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -50,6 +52,14 @@ class StampedCache(FunctionCache):
 
     def _index_key(self, sig: Any, codegen: Any) -> tuple[Any, ...]:
         return (*super()._index_key(sig, codegen), self.stamp)  # type: ignore[no-untyped-call]
+
+
+def vector(values: Mapping[int, float], size: int) -> NDArray[np.float64]:
+    """The float64 vector of ``size`` with ``values[i]`` at each index ``i``: a compiled function's parameters."""
+    out = np.empty(size, dtype=np.float64)
+    for index, value in values.items():
+        out[index] = value
+    return out
 
 
 def jitable(fn: F) -> F:

@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 from eaxle_model import envelope, friction, statics
 from eaxle_model.axle import AxleParams
 from eaxle_model.modes import Clutch, Mode
-from eaxle_plant.jitcache import jitable, stamp, stamped_njit
+from eaxle_plant.jitcache import jitable, stamp, stamped_njit, vector
 from eaxle_tv import clip as clip_module
 
 #: The modules whose functions are compiled in here.
@@ -66,10 +66,7 @@ def parameters(axle: AxleParams, slip_speed_min: float) -> NDArray[np.float64]:
         MU_K: c.mu_kinetic, OMEGA_S: c.stribeck_speed, DELTA: c.stribeck_exponent, CAP_SLIP: c.capacity_slip,
         F_N_MAX: c.normal_force_max,
     }  # fmt: skip
-    p = np.empty(N_PARAMS, dtype=np.float64)
-    for index, value in values.items():
-        p[index] = value
-    return p
+    return vector(values, N_PARAMS)
 
 
 @_compiled

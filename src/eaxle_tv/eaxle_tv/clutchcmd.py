@@ -25,7 +25,7 @@ from eaxle_model import friction
 from eaxle_model.friction import ClutchParams
 from eaxle_model.modes import Clutch, Mode
 from eaxle_params.schema import schema, spec
-from eaxle_plant.jitcache import jitable, stamp, stamped_njit
+from eaxle_plant.jitcache import jitable, stamp, stamped_njit, vector
 from eaxle_tv import clip as clip_module
 
 #: The modules whose functions are compiled in here.
@@ -79,10 +79,7 @@ def parameters(clutch: ClutchParams, p: ClutchCommandParams) -> NDArray[np.float
         TAU_A: clutch.actuator_time_constant, LEAD: float(p.lag_compensation), TAU_F: p.lead_filter_time,
         T_ENGAGE: p.lock_engagement_torque, SYNC_SLIP: p.lock_sync_slip,
     }  # fmt: skip
-    out = np.empty(N_PARAMS, dtype=np.float64)
-    for index, value in values.items():
-        out[index] = value
-    return out
+    return vector(values, N_PARAMS)
 
 
 @_compiled

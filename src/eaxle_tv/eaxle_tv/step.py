@@ -106,6 +106,14 @@ class StepResult(NamedTuple):
     solve_time: float  # s of wall clock for the allocation (0 without a clock)
 
 
+#: One step's inputs, :meth:`ControlStep.step`'s after the stamp, in its order.
+Inputs = tuple[
+    float, float, float, float, float, float, float, float, float, float, float, float, float, float, float,
+    bool, bool,
+]
+#: The inputs of a car at rest with open clutches (the warm-up call).
+AT_REST: Inputs = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False, False)
+
 #: One step's outputs: the Allocation, ClutchCommand, TvOutput and TractionOutput fields, then the
 #: feasible |ΔT_w| of Mode 1 (eq. 23) and Mode 2A (eq. 30).
 Outputs = tuple[
@@ -127,31 +135,19 @@ def control_step(
     ramp: float,
     yaw_speed: float,
     clutch_limit: float,
-    steer: float,
-    t_sum: float,
-    v_x: float,
-    yaw_rate: float,
-    omega_m_left: float,
-    omega_m_right: float,
-    slip_c1: float,
-    slip_c2: float,
-    a_x: float,
-    wheel_left: float,
-    wheel_right: float,
-    shaft_left: float,
-    shaft_right: float,
-    normal_force_c1: float,
-    normal_force_c2: float,
-    locked_c1: bool,
-    locked_c2: bool,
+    inputs: Inputs,
 ) -> Outputs:
     """Yaw control, traction control, allocation and clutch command in ``mode`` (module docstring).
 
     ``s`` is the state (:data:`N_STATE` values, updated in place); ``ramp`` the SAFE ramp per step,
     N·m; ``yaw_speed`` the speed above which the yaw controller acts; ``clutch_limit`` the stick-slip
     guard's bound on a slipping clutch's |T_c| (in Mode 2B, once locked, the lock's holding capacity at
-    the measured normal force takes its place). The rest are :meth:`ControlStep.step`'s inputs.
+    the measured normal force takes its place); ``inputs`` :meth:`ControlStep.step`'s, in its order.
     """
+    (
+        steer, t_sum, v_x, yaw_rate, omega_m_left, omega_m_right, slip_c1, slip_c2, a_x, wheel_left,
+        wheel_right, shaft_left, shaft_right, normal_force_c1, normal_force_c2, locked_c1, locked_c2,
+    ) = inputs  # fmt: skip
     last_t_sum, last_delta_tw = s[LAST + 4], s[LAST + 5]
     realized = last_delta_tw if mode != _SAFE_CODE else math.nan
     if mode == _MODE_1_CODE:  # Mode 1's request winds up to what 2A could give: what the supervisor reads
@@ -231,7 +227,7 @@ class ControlStep:
         self._yaw_speed = p.yaw_control.min_speed
         self._clock = clock
         # compile (or load from numba's cache) now, not within the first 1 kHz step
-        control_step(*self._params, state.copy(), 0, 0, 0.0, 0.0, 0.0, math.inf, *[0.0] * 15, False, False)
+        control_step(*self._params, state.copy(), 0, 0, 0.0, 0.0, 0.0, math.inf, AT_REST)
 
     def mode_received(self, stamp_ns: int, mode: Mode, clutch: Clutch) -> None:
         """A ModeState stamped ``stamp_ns``: in force from the first step after it."""
@@ -280,9 +276,9 @@ class ControlStep:
         clock = self._clock
         start = clock() if clock is not None else 0.0
         out = control_step(
-            *self._params, self.state, int(mode), int(clutch), dt, self._ramp * dt, self._yaw_speed, cap, steer,
-            t_sum, v_x, yaw_rate, omega_m_left, omega_m_right, slip_c1, slip_c2, a_x, wheel_left, wheel_right,
-            shaft_left, shaft_right, normal_force_c1, normal_force_c2, locked_c1, locked_c2,
+            *self._params, self.state, int(mode), int(clutch), dt, self._ramp * dt, self._yaw_speed, cap,
+            (steer, t_sum, v_x, yaw_rate, omega_m_left, omega_m_right, slip_c1, slip_c2, a_x, wheel_left,
+             wheel_right, shaft_left, shaft_right, normal_force_c1, normal_force_c2, locked_c1, locked_c2),
         )  # fmt: skip
         solve = clock() - start if clock is not None else 0.0
         return StepResult(

@@ -51,7 +51,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from eaxle_params.schema import schema, spec
-from eaxle_plant.jitcache import stamp, stamped_njit
+from eaxle_plant.jitcache import stamp, stamped_njit, vector
 from eaxle_tv import clip as clip_module
 from eaxle_tv.vehicle import G, VehicleModel
 
@@ -138,10 +138,7 @@ def parameters(vehicle: VehicleModel, p: TractionParams) -> NDArray[np.float64]:
         LOAD_STATIC: 0.5 * m * G * vehicle.cg_to_front / big_l,  # N per rear wheel at rest
         LOAD_PER_ACCEL: 0.5 * m * vehicle.cg_height / big_l,  # N per m/s² of a_x
     }  # fmt: skip
-    out = np.empty(N_PARAMS, dtype=np.float64)
-    for index, value in values.items():
-        out[index] = value
-    return out
+    return vector(values, N_PARAMS)
 
 
 #: One wheel after a step: the :class:`WheelSlip` fields, then T_w,max and κ'.

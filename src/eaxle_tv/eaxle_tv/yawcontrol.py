@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from eaxle_params.schema import schema, spec
-from eaxle_plant.jitcache import stamp, stamped_njit
+from eaxle_plant.jitcache import stamp, stamped_njit, vector
 from eaxle_tv import clip as clip_module
 from eaxle_tv import vehicle as vehicle_module
 from eaxle_tv.vehicle import VehicleModel
@@ -104,10 +104,7 @@ def parameters(vehicle: VehicleModel, reference: ReferenceParams, control: YawCo
         INTEGRAL_MAX: control.delta_tw_limit / abs(gain), TOLERANCE: 1e-6 * max(control.delta_tw_limit, 1.0),
         PER_TORQUE: 1.0 / (vehicle.wheel_radius * vehicle.mass),
     }  # fmt: skip
-    p = np.empty(N_PARAMS, dtype=np.float64)
-    for index, value in values.items():
-        p[index] = value
-    return p
+    return vector(values, N_PARAMS)
 
 
 @_compiled
