@@ -70,9 +70,10 @@ def test_scenario_2_tracks_5x_better_in_2a(runs: Runs, scenario: str) -> None:
 
 
 @pytest.mark.parametrize("scenario", SCENARIO_II)
-@pytest.mark.parametrize("mode", ["1", "2A"])
+@pytest.mark.parametrize("mode", ["1", "2A", "auto"])
 def test_scenario_2_holds_the_yaw_rate_without_a_limit_cycle(runs: Runs, scenario: str, mode: str) -> None:
-    """In the window the yaw-rate error stays within 0.1 deg/s peak to peak: no sustained oscillation."""
+    """In the window the yaw-rate error stays within 0.1 deg/s peak to peak: no sustained oscillation
+    (in auto: 2A engaged before the window, also where Mode 1 nearly suffices)."""
     w = runs.metrics(scenario, mode, "C1" if mode == "2A" else None).window
     assert w is not None
     assert w.yaw_rate_error_peak_to_peak_deg_s < 0.1, w

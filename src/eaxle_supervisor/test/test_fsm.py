@@ -164,7 +164,7 @@ def test_no_2a_when_the_clutch_slips_the_wrong_way() -> None:
 
 def test_no_2a_below_its_speed_or_when_2a_cannot_do_better() -> None:
     _, slow = run(hold(sample(TV.speed_min - 0.1, delta_tw_request=-150.0), 0.5))
-    _, flat = run(hold(sample(20.0, delta_tw_request=-150.0, mode1=100.0, mode2a=105.0), 0.5))
+    _, flat = run(hold(sample(20.0, delta_tw_request=-150.0, mode1=100.0, mode2a=100.0 + 0.5 * TV.margin_on), 0.5))
     assert set(modes(slow)) == set(modes(flat)) == {Mode.MODE_1}
 
 

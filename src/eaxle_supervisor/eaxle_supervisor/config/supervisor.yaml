@@ -27,7 +27,7 @@ supervisor:
       envelope_enter: 0.98      # 1, lock-forced motor still in the constant-torque region (A_uni holds, §3.4)
       envelope_exit: 0.9        # 1, leave when the lock-forced motor's T_lim drops below 90 % of T_max
     tv:
-      margin_on: 10.0           # N·m beyond the Mode 1 boundary (eq. 23)
+      margin_on: 1.0            # N·m beyond the Mode 1 boundary (eq. 23); ≈ 1.4 % of it at 60 km/h
       margin_off: 20.0          # N·m inside it to leave 2A
       detect_time: 0.1          # s
       speed_min: 5.0            # m/s of |v_x|; the axle's clutch slip there is ≈ 28 rad/s
