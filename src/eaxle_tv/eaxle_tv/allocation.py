@@ -73,7 +73,6 @@ class Allocator:
     """Allocation for the mode and clutch the supervisor chose, at the current motor speeds."""
 
     def __init__(self, axle: AxleParams, params: AllocatorParams) -> None:
-        self._i_w = axle.ratios.i_w
         self.p = closedform.parameters(axle, params.slip_speed_min)
         # compile (or load from numba's cache) now, not within the first 1 kHz step
         self.allocate(0.0, 0.0, Mode.MODE_1, Clutch.NONE, 0.0, 0.0)
@@ -139,7 +138,6 @@ class Allocator:
 
     def ramp_to_zero(self, previous: Allocation, step: float, t_sum: float, delta_tw: float) -> Allocation:
         """MODE_SAFE: both motor torques ``step`` N·m closer to zero than ``previous``, clutches open."""
-        i_w = self._i_w
-        u = i_w * max(previous.t_m_left - step, 0.0)
-        v = i_w * max(previous.t_m_right - step, 0.0)
-        return Allocation._make(closedform.finish(self.p, u, v, 0.0, False, t_sum, delta_tw))
+        return Allocation._make(
+            closedform.ramp_to_zero(self.p, previous.t_m_left, previous.t_m_right, step, t_sum, delta_tw)
+        )

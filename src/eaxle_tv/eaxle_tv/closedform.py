@@ -297,6 +297,17 @@ def finish(p: NDArray[np.float64], u: float, v: float, c: float, mirrored: bool,
 
 
 @_compiled
+def ramp_to_zero(
+    p: NDArray[np.float64], t_m_left: float, t_m_right: float, step: float, t_sum: float, delta_tw: float
+) -> Result:
+    """MODE_SAFE: both motor torques ``step`` N·m closer to zero than (``t_m_left``, ``t_m_right``), clutches open."""
+    i_w = p[I_W]
+    u = i_w * max(t_m_left - step, 0.0)
+    v = i_w * max(t_m_right - step, 0.0)
+    return finish(p, u, v, 0.0, False, t_sum, delta_tw)
+
+
+@_compiled
 def allocate(
     p: NDArray[np.float64],
     t_sum: float,

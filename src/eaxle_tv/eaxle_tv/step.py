@@ -48,11 +48,11 @@ from eaxle_plant.jitcache import stamp, stamped_njit
 from eaxle_tv import clip as clip_module
 from eaxle_tv import closedform, clutchcmd, traction, yawcontrol
 from eaxle_tv.allocation import Allocation, Allocator, AllocatorParams
-from eaxle_tv.clutchcmd import ClutchCommand, ClutchCommander, ClutchCommandParams
+from eaxle_tv.clutchcmd import ClutchCommand, ClutchCommandParams
 from eaxle_tv.stickguard import StickGuard, StickGuardParams
-from eaxle_tv.traction import TractionControl, TractionOutput, TractionParams
+from eaxle_tv.traction import TractionOutput, TractionParams
 from eaxle_tv.vehicle import VehicleModel
-from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, YawController, YawControlParams
+from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, YawControlParams
 
 NS = 1e-9
 #: Enum members of the per-step path (a member lookup costs more than the comparison).
@@ -166,10 +166,7 @@ def control_step(
     s[WHEEL_R], s[WHEEL_R + 1], s[WHEEL_R + 2], s[WHEEL_R + 3], s[WHEEL_R + 4], s[WHEEL_R + 5] = tc[6:12]
     lim_l, lim_r = tc[16], tc[17]
     if mode == _SAFE_CODE:
-        i_w = p_alloc[closedform.I_W]
-        u = i_w * max(s[LAST] - ramp, 0.0)
-        v = i_w * max(s[LAST + 1] - ramp, 0.0)
-        a = closedform.finish(p_alloc, u, v, 0.0, False, t_sum, 0.0)
+        a = closedform.ramp_to_zero(p_alloc, s[LAST], s[LAST + 1], ramp, t_sum, 0.0)
     else:
         slip = slip_c1 if clutch == _C1_CODE else slip_c2
         # Where the yaw controller acts, traction control takes drive torque away and leaves ΔT_w to
@@ -208,9 +205,6 @@ class ControlStep:
 
     def __init__(self, p: AllocatorConfig, start_ns: int, clock: Callable[[], float] | None = None) -> None:
         self.allocator = Allocator(p.axle, p.allocation)
-        self.controller = YawController(p.vehicle, p.reference, p.yaw_control)
-        self.commander = ClutchCommander(p.axle.clutch, p.clutch_command)
-        self.traction = TractionControl(p.vehicle, p.traction)
         self.stick_guard = StickGuard(p.axle, p.stick_guard)
         self.mode = Mode.MODE_1
         self.clutch = Clutch.NONE
@@ -221,7 +215,10 @@ class ControlStep:
         wheel = traction.WheelSlip()
         state[WHEEL_L : WHEEL_L + 6] = state[WHEEL_R : WHEEL_R + 6] = tuple(wheel)
         state[LAST : LAST + 8] = self.allocator.allocate(0.0, 0.0, Mode.SAFE, Clutch.NONE, 0.0, 0.0)
-        self._params = (self.allocator.p, self.controller.p, self.traction.p, self.commander.p)
+        self._params = (
+            self.allocator.p, yawcontrol.parameters(p.vehicle, p.reference, p.yaw_control),
+            traction.parameters(p.vehicle, p.traction), clutchcmd.parameters(p.axle.clutch, p.clutch_command),
+        )  # fmt: skip
         self._timeout_ns = round(p.mode_timeout / NS)
         self._ramp = p.safe_torque_ramp
         self._yaw_speed = p.yaw_control.min_speed
