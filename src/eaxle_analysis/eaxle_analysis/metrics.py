@@ -253,7 +253,7 @@ def window_metrics(run: Run) -> WindowMetrics:
     t_sum_s, dtw_s = axle.sum_difference_shaft()
     alpha = axle.alpha(run.info.axle.ratios.i_w)[m_ax]
     off = scen.offset
-    spans = [coverage(axle.t, *window), coverage(tv.t, *window)]
+    spans = [coverage(axle.t, *window), coverage(tv.t, *window), coverage(vehicle.t, *window)]
     return WindowMetrics(
         window=window,
         tau_window=(window[0] - off, window[1] - off),

@@ -59,6 +59,11 @@ class Rows:
         cols = {name: [values[i] for i in ok] for name, values in cols.items()}
         return cls(cols, tuple(sweep.get("axes", ())), dict(sweep.get("nominal", {})))
 
+    def point(self, i: int) -> tuple[str, ...]:
+        """Row ``i``'s point as maps pair modes: its scenario and its value of every axis."""
+        cols = self.columns
+        return (str(cols["scenario"][i]), *(str(cols[x][i]) for x in self.axes))
+
     def __len__(self) -> int:
         return len(self.columns.get("key", []))
 
@@ -113,6 +118,14 @@ def _mean(values: Sequence[float]) -> float:
     return sum(finite) / len(finite) if finite else math.nan
 
 
+def _with_values(out: dict[str, list[tuple[int, float]]], none: str) -> dict[str, list[tuple[int, float]]]:
+    """The series with a finite value (runs without the metric left out); PlotError ``none`` if none is left."""
+    drawn = {k: v for k, v in out.items() if any(math.isfinite(x) for _, x in v)}
+    if not drawn:
+        raise PlotError(none)
+    return drawn
+
+
 def _ratio_rows(rows: Rows, metric: str, ratio: tuple[str, str]) -> dict[str, list[tuple[int, float]]]:
     """(row of the A point, metric(A)/metric(B)) per scenario, pairing points equal but for the mode."""
     cols = rows.columns
@@ -124,7 +137,7 @@ def _ratio_rows(rows: Rows, metric: str, ratio: tuple[str, str]) -> dict[str, li
     by: dict[tuple[Any, ...], dict[str, list[float]]] = {}
     first: dict[tuple[Any, ...], int] = {}
     for i in range(len(rows)):
-        group = (cols["scenario"][i], *(str(cols[x][i]) for x in rows.axes))
+        group = rows.point(i)
         by.setdefault(group, {}).setdefault(cols["mode"][i], []).append(_value(cols[metric][i]))
         if cols["mode"][i] == a:
             first.setdefault(group, i)
@@ -136,7 +149,7 @@ def _ratio_rows(rows: Rows, metric: str, ratio: tuple[str, str]) -> dict[str, li
             out.setdefault(f"{group[0]}, {a}/{b}", []).append((first[group], value))
     if not out:
         raise PlotError(f"--ratio {a}/{b}: no point has both modes with the same parameters")
-    return out
+    return _with_values(out, f"--metric {metric}: no pair of finished points has it (every run partial or failed?)")
 
 
 def series(rows: Rows, metric: str, ratio: tuple[str, str] | None) -> dict[str, list[tuple[int, float]]]:
@@ -149,10 +162,7 @@ def series(rows: Rows, metric: str, ratio: tuple[str, str] | None) -> dict[str, 
         clutch = f" ({cols['clutch'][i]})" if cols["clutch"][i] else ""
         label = f"{cols['scenario'][i]}, mode {cols['mode'][i]}{clutch}"
         out.setdefault(label, []).append((i, _value(cols[metric][i])))
-    drawn = {k: v for k, v in out.items() if any(math.isfinite(x) for _, x in v)}  # runs without the metric
-    if not drawn:
-        raise PlotError(f"--metric {metric}: no finished point has it")
-    return dict(sorted(drawn.items()))
+    return dict(sorted(_with_values(out, f"--metric {metric}: no finished point has it").items()))
 
 
 def _mark_x(ax: Axes, rows: Rows, x: str, labels: list[str] | None) -> None:
@@ -198,7 +208,7 @@ def figure_lines(
         if len(uniq) > GRID_MAX:
             ax.plot(px, py, "o", ms=3, label=label)
             continue
-        means = [float(np.nanmean(py[px == u])) if np.isfinite(py[px == u]).any() else math.nan for u in uniq]
+        means = [_mean(py[px == u].tolist()) for u in uniq]
         ax.plot(uniq, means, "o-", label=label)
     _mark_x(ax, rows, x, labels)
     for level in levels:
@@ -234,9 +244,7 @@ def figure_heatmap(
             grid = np.full((len(uy), len(ux)), np.nan)
             for j, yy in enumerate(uy):
                 for k, xx in enumerate(ux):
-                    cell = pv[(px == xx) & (py == yy)]
-                    if np.isfinite(cell).any():
-                        grid[j, k] = float(np.nanmean(cell))
+                    grid[j, k] = _mean(pv[(px == xx) & (py == yy)].tolist())
             art = ax.pcolormesh(_edges(ux), _edges(uy), grid, cmap="viridis", shading="flat", vmin=vmin, vmax=vmax)
             for j, yy in enumerate(uy):
                 for k, xx in enumerate(ux):

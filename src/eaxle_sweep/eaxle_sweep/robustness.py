@@ -200,11 +200,6 @@ def _same(a: Any, b: Any) -> bool:
     return str(a) == str(b)
 
 
-def _point(rows: Rows, i: int) -> tuple[str, ...]:
-    """Row ``i``'s point as the maps pair it: its scenario and its value of every axis."""
-    return (str(rows.columns["scenario"][i]), *(str(rows.columns[a][i]) for a in rows.axes))
-
-
 def _at_nominal(rows: Rows, i: int) -> bool:
     """Whether row ``i`` lies at the scenario's own value of every axis."""
     return all(a in rows.nominal and _same(rows.columns[a][i], rows.nominal[a]) for a in rows.axes)
@@ -242,8 +237,6 @@ def _check_columns(rows: Rows, m: spec.Map, key: str, table: Path) -> None:
 def _draw(rows: Rows, m: spec.Map, key: str, out: Path) -> MapResult:
     x, y = drawn_axes(rows, m.x, m.y)
     groups = series(rows, m.metric, m.ratio)
-    if not any(math.isfinite(v) for items in groups.values() for _, v in items):
-        raise RobustnessError(f"{key}: no point has a value of {m.metric} (every run partial or failed?)")
     plot = figure(rows, x, y, m.metric, m.ratio, out, levels=[c.threshold for c in m.claims])
     plot = dataclasses.replace(plot, title=f"{m.title} ({plot.title.replace(chr(10), ' ')})")  # the report's caption
     drawn = []
@@ -252,7 +245,7 @@ def _draw(rows: Rows, m: spec.Map, key: str, out: Path) -> MapResult:
         at = [v for i, v in items if _at_nominal(rows, i)]
         with_value = int(np.isfinite(values).sum())
         verdicts = tuple(Verdict(sum(1 for v in values if c.holds(v)), with_value, c) for c in m.claims)
-        points = tuple(_point(rows, i) for i, _ in items)
+        points = tuple(rows.point(i) for i, _ in items)
         drawn.append(Series(label, values, points, at[0] if at else None, verdicts))
     return MapResult(m, plot, tuple(drawn))
 
@@ -278,8 +271,9 @@ def sweep_maps(folder: Path, out: Path, taken: set[str] | None = None) -> SweepM
         )
     taken = set() if taken is None else taken
     slug = base = file_slug(str(sweep.get("name") or folder.name))
+    number = 2
     while slug in taken:
-        slug = f"{base}_{len(taken) + 1}"
+        slug, number = f"{base}_{number}", number + 1
     taken.add(slug)
     figures = out / FIGURES / slug
     figures.mkdir(parents=True, exist_ok=True)

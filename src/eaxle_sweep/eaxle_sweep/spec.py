@@ -70,7 +70,7 @@ METRIC_FIELDS = {
     "escape": EscapeMetrics,
     "window": WindowMetrics,
     "envelope": EnvelopeMetrics,
-    **{f"clutch.{c}": ClutchMetrics for c in ("C1", "C2")},
+    **{f"clutch.{c}": ClutchMetrics for c in CLUTCHES},
 }
 _MAP_KEYS = ("title", "x", "y", "metric", "ratio", "claims")
 _CLAIM = re.compile(r"^\s*(?P<op>>=|<=|>|<|≥|≤)\s*(?P<value>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*$")

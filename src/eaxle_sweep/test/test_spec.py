@@ -140,7 +140,8 @@ def test_the_report_block_declares_maps_and_claims_and_survives_sweep_json(tmp_p
                                                               "escape.escape_time", ("1", "2B"))  # fmt: skip
     assert ratio.title == "escape.escape_time, Mode 1 / Mode 2B"
     low, paper = ratio.claims
-    assert (low.op, low.threshold, paper.op, paper.threshold, paper.says) == (">=", 1.0, ">=", 1.8, paper.says)
+    assert (low.op, low.threshold, paper.op, paper.threshold) == (">=", 1.0, ">=", 1.8)
+    assert paper.says == "the paper's 2.3x within 20 %"
     assert [paper.holds(v) for v in (1.79, 1.8, 2.3, float("nan"))] == [False, True, True, False]
     (below,) = torque.claims
     assert [below.holds(v) for v in (39.9, 40.0)] == [True, False] and below.text == "< 40"
