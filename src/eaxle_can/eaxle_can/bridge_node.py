@@ -277,8 +277,8 @@ def schedules(entries: Sequence[tuple[int, Entry]]) -> list[tuple[int, Schedule]
 
     One timer at the shortest cycle time sends every frame whose cycle time is a multiple of it, each
     frame at the calls its cycle divides, in DBC order (while the schedule stays within
-    :data:`MAX_SCHEDULE` calls); any other frame has a timer of its own. The frames of an instant go
-    out in DBC order either way, at their cycle times from the start.
+    :data:`MAX_SCHEDULE` calls); any other frame has a timer of its own. Each timer sends its frames of
+    an instant in DBC order, at their cycle times from the start (the shared timer's before the others').
     """
     base = min((cycle for cycle, _ in entries), default=0)
     shared: list[tuple[int, Entry]] = []

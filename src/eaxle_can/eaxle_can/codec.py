@@ -160,7 +160,7 @@ def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
     rounded: list[tuple[int, str, str]] = []  # (signal, x + ROUNDER, low-bits code)
     for i, s in enumerate(signals):
         if _is_bit(s):
-            raw[i] = f"({v[i]} > 0.5)"
+            raw[i] = _raw(s, v[i])
         elif s.length <= _ROUNDED_MAX_LENGTH:
             width = min(w for w in _LOW_BITS if w >= s.length)
             rounded.append((i, f"{_scaled(s, v[i])} + {ROUNDER!r}", _LOW_BITS[width]))
@@ -181,8 +181,11 @@ def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
         lines.append(f"    c = (P.counter + 1) & {COUNTER_MASK}\n    P.counter = c\n")
     header = 2 if e2e is not None else 0  # the E2E header's bytes: the CRC, the counter's
     # a signal of 8 or 16 bits that fills its bytes (none of them the header's) is one struct field
-    whole = {s.start // 8: i for i, s in enumerate(signals) if s.start % 8 == 0 and s.length in (8, 16)}
-    whole = {j: i for j, i in whole.items() if j >= header}
+    whole = {
+        s.start // 8: i
+        for i, s in enumerate(signals)
+        if s.start % 8 == 0 and s.length in (8, 16) and s.start >= 8 * header
+    }
     codes, args, crc = ["<B" if e2e is not None else "<"], [], []
     j = 1 if e2e is not None else 0  # after the CRC
     while j < spec.dlc:

@@ -186,6 +186,8 @@ def test_no_bus_only_mirrors(make_graph: Any, bus: BusSpec) -> None:
     diagnostics = g.collect(DIAGNOSTICS.name, DiagnosticArray)
     g.run(until=0.1)
     assert len(tx) == sum(round(0.1 / f.cycle_time) for f in bus.sent_by(BRIDGE_NODE))
+    for f in bus.sent_by(BRIDGE_NODE):  # each frame at multiples of its own cycle time (the DBC's)
+        assert {t % round(f.cycle_time * 1e9) for t, frame_id, _ in _frames(tx) if frame_id == f.frame_id} == {0}
     assert rx == []
     assert [s.name for s in diagnostics[-1].status] == [BUS] and diagnostics[-1].status[0].level == OK
 

@@ -385,7 +385,7 @@ class ClockSource:
                 for topic in due:
                     self.missed[topic] += self.answers[topic] < last
             if first and p.rate > 0:
-                self._wall0 = time.monotonic() - (last - self._sim0) / NS / p.rate
+                self._wall0 += time.monotonic() - self._deadline(last)  # step `last` is due now
         if p.rate > 0:
             self._spin_until(lambda: False, self._deadline(t))
         host.sim_now_ns = t
