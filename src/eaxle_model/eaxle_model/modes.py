@@ -66,6 +66,18 @@ class ClutchState(enum.IntEnum):
     LOCK = 2
 
 
+def realized_mode(state_c1: int, state_c2: int, safe: bool) -> Mode:
+    """The mode the clutch states realize (Table 2); SAFE while the inputs are held safe."""
+    if safe:
+        return Mode.SAFE
+    engaged = [s for s in (state_c1, state_c2) if s != ClutchState.OPEN]
+    if not engaged:
+        return Mode.MODE_1
+    if len(engaged) == 2:
+        return Mode.MODE_3
+    return Mode.MODE_2B if engaged[0] == ClutchState.LOCK else Mode.MODE_2A
+
+
 class Fault(enum.IntEnum):
     """Fault codes the supervisor reports."""
 

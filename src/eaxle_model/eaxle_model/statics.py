@@ -30,8 +30,15 @@ def wheel_torques(
     C1: T_wL = i_w T_mL − k_1 T_c1, T_wR = i_w T_mR + k_2 T_c1 (eq. 15, k_1 = λ/κ_g, k_2 = 1/κ_g);
     C2 mirrors it. Both clutches add (Mode 3 dual slip).
     """
-    t_w_left = r.i_w * t_m_left - r.k1 * t_c1 + r.k2 * t_c2
-    t_w_right = r.i_w * t_m_right + r.k2 * t_c1 - r.k1 * t_c2
+    return wheel_torques_of(r.i_w, r.k1, r.k2, t_m_left, t_m_right, t_c1, t_c2)
+
+
+def wheel_torques_of(
+    i_w: float, k_1: float, k_2: float, t_m_left: Num, t_m_right: Num, t_c1: Num | float, t_c2: Num | float
+) -> tuple[Num, Num]:
+    """:func:`wheel_torques` with the ratios i_w, k_1, k_2 given as numbers (what compiled code calls)."""
+    t_w_left = i_w * t_m_left - k_1 * t_c1 + k_2 * t_c2
+    t_w_right = i_w * t_m_right + k_2 * t_c1 - k_1 * t_c2
     return t_w_left, t_w_right
 
 

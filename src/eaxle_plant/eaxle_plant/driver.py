@@ -25,11 +25,12 @@ class DriverParams:
 
 
 class DriverOutput(NamedTuple):
-    """One DriverInput's values."""
+    """One DriverInput's values after the header, in message order."""
 
     steer_angle: float  # δ_f, rad
     torque_request: float  # T_Σ demand at the rear wheels, N·m
     target_speed: float  # m/s (0 with a torque profile)
+    park_request: bool  # the scenario's parking-hold request
 
 
 class Driver:
@@ -46,7 +47,7 @@ class Driver:
         s = self.scenario
         steer = steer_angle(s, t)
         if s.driver == "torque_profile":
-            return DriverOutput(steer, profile_torque(s, t), 0.0)
+            return DriverOutput(steer, profile_torque(s, t), 0.0, s.park_request)
         p = self.params
         error = s.target_speed - vx
         raw = self._integral + p.speed_kp * error
@@ -54,4 +55,4 @@ class Driver:
         if (raw < p.torque_max or error < 0.0) and (raw > 0.0 or error > 0.0):
             self._integral = min(max(self._integral + p.speed_ki * error * dt, 0.0), p.torque_max)
         request = min(max(self._integral + p.speed_kp * error, 0.0), p.torque_max)
-        return DriverOutput(steer, request, s.target_speed)
+        return DriverOutput(steer, request, s.target_speed, s.park_request)

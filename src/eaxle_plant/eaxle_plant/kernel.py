@@ -57,15 +57,18 @@ from numba.extending import register_jitable
 from numba.np.unsafe.ndarray import to_fixed_tuple as _to_fixed_tuple
 from numpy.typing import NDArray
 
-from eaxle_model import envelope, friction
+from eaxle_model import envelope, friction, statics
+from eaxle_model.modes import ClutchState, realized_mode
 from eaxle_plant import thermal
 from eaxle_plant.jitcache import stamp, stamped_njit
 from eaxle_plant.layout import LAYOUTS, N_AUG, N_INPUT, N_STATE, D, P, U, X, Y
 
 #: The modules whose functions the kernel compiles in.
-COMPILED_IN = (envelope, friction, thermal)
-#: The key of the kernel's cache entries: those modules' source and every layout.
-CACHE_STAMP = stamp(COMPILED_IN, (layout.describe() for layout in LAYOUTS))
+COMPILED_IN = (envelope, friction, statics, thermal)
+#: The ModeState code of the mode each pair of clutch states realizes (Table 2), at 3·state_c1 + state_c2.
+MODE_OF_STATES = tuple(int(realized_mode(s1, s2, False)) for s1 in ClutchState for s2 in ClutchState)
+#: The key of the kernel's cache entries: those modules' source, every layout and the mode table.
+CACHE_STAMP = stamp(COMPILED_IN, (*(layout.describe() for layout in LAYOUTS), repr(MODE_OF_STATES)))
 _compiled = stamped_njit(CACHE_STAMP)
 
 # eaxle_model's scalar kernels, compiled from their own source (no copies)
@@ -73,6 +76,7 @@ register_jitable(friction.mu_eq)
 torque_limit = _compiled(envelope.torque_limit)
 slip_torque = _compiled(friction.slip_torque)
 pack_step = _compiled(thermal.pack_step)
+wheel_torques_of = _compiled(statics.wheel_torques_of)
 
 Array = NDArray[np.float64]
 #: The outputs held over each substep (torques, limits, tire forces and loads, accelerations): the
@@ -779,8 +783,15 @@ def _outputs(x: Array, p: Array, y: Array, steer: float) -> None:
     y[Y.clutch_energy_c2] = x[X.e_clutch_2]
     y[Y.clutch_temperature_c1] = x[X.temperature_1]
     y[Y.clutch_temperature_c2] = x[X.temperature_2]
-    y[Y.clutch_state_c1] = 2.0 if stuck1 else (1.0 if fn1 >= p[P.fn_open] else 0.0)
-    y[Y.clutch_state_c2] = 2.0 if stuck2 else (1.0 if fn2 >= p[P.fn_open] else 0.0)
+    state1 = 2 if stuck1 else (1 if fn1 >= p[P.fn_open] else 0)
+    state2 = 2 if stuck2 else (1 if fn2 >= p[P.fn_open] else 0)
+    y[Y.clutch_state_c1] = float(state1)
+    y[Y.clutch_state_c2] = float(state2)
+    y[Y.mode] = float(MODE_OF_STATES[3 * state1 + state2])
+    y[Y.wheel_torque_left], y[Y.wheel_torque_right] = wheel_torques_of(
+        p[P.i_w], p[P.k_1], p[P.k_2], y[Y.motor_torque_left], y[Y.motor_torque_right],
+        y[Y.clutch_torque_c1], y[Y.clutch_torque_c2],
+    )  # fmt: skip
 
     y[Y.x] = x[X.pos_x]
     y[Y.y] = x[X.pos_y]

@@ -15,9 +15,9 @@ to numba), so the lookups cost nothing at run time.
   mu_right[n] for n = ``p[P.n_patch]`` patches).
 - :data:`OUTPUT_LAYOUT` (``y``): every AxleState field after the header in message order, then every
   VehicleState field after the header in message order, then the clutch states. Each field names
-  the message it fills; a block's elements fill ``<name>_<part>`` (``wheel_speed_fl`` …). Three
-  AxleState fields are not the kernel's: ``mode`` and the static-mapping ``wheel_torque_*`` are
-  computed by :class:`eaxle_plant.plant.Plant` from the kernel's outputs.
+  the message it fills; a block's elements fill ``<name>_<part>`` (``wheel_speed_fl`` …). The
+  kernel fills every slot; :class:`eaxle_plant.plant.Plant` turns ``mode`` into SAFE while the
+  inputs are held safe, and the ``clutch_locked_*`` flags into the message's bools.
 - :data:`DRIVELINE_STATE`, :data:`DRIVELINE_INPUT`: the driveline's state and input vectors
   (:mod:`eaxle_plant.driveline`), a block inside ``x``.
 
@@ -50,8 +50,7 @@ class Field:
     """One named slot or block of an array.
 
     ``parts`` name a block's elements (its width is then their number); ``message`` is the message
-    type whose field(s) the slot fills; ``kernel`` is False for an output the plant fills outside
-    the compiled code.
+    type whose field(s) the slot fills.
     """
 
     name: str
@@ -59,7 +58,6 @@ class Field:
     width: int = 1
     parts: tuple[str, ...] = ()
     message: str | None = None
-    kernel: bool = True
 
     def __post_init__(self) -> None:
         if self.parts and self.width not in (1, len(self.parts)):
@@ -223,7 +221,7 @@ PARAM_LAYOUT = Layout(
         Field("h_sub", "substep (s)"),
         Field("n_sub", "substeps per plant step"),
         Field("n_delay", "ball-ramp dead time in plant steps"),
-        *_scalars("k_d", "k_o", "k_g", "t_max", "p_max", "speed_max", "taper"),
+        *_scalars("k_d", "k_o", "k_g", "i_w", "k_1", "k_2", "t_max", "p_max", "speed_max", "taper"),
         Field("inv_decay", "e^{−h_sub/τ_inv}"),
         Field("inv_mean", "(τ_inv/h_sub)(1 − e^{−h_sub/τ_inv}): the lag's mean over a substep"),
         Field("regen", "braking share of the envelope"),
@@ -265,8 +263,8 @@ PARAM_LAYOUT = Layout(
 )
 
 
-def _axle(name: str, doc: str = "", kernel: bool = True) -> Field:
-    return Field(name, doc, message=AXLE_STATE, kernel=kernel)
+def _axle(name: str, doc: str = "") -> Field:
+    return Field(name, doc, message=AXLE_STATE)
 
 
 def _vehicle(name: str, parts: tuple[str, ...] = ()) -> Field:
@@ -276,11 +274,11 @@ def _vehicle(name: str, parts: tuple[str, ...] = ()) -> Field:
 OUTPUT_LAYOUT = Layout(
     "y",
     [
-        _axle("mode", "the realized mode (Plant: from the clutch states)", kernel=False),
+        _axle("mode", "the mode the clutch states realize (Table 2; Plant: SAFE while held safe)"),
         *(_axle(f"motor_{q}_{s}") for q in ("speed", "torque", "torque_limit") for s in ("left", "right")),
         *(_axle(f"{q}_speed_{s}") for q in ("split_ring", "output", "wheel") for s in ("left", "right")),
-        _axle("wheel_torque_left", "static mapping of the realized torques (Plant: eq. 15)", kernel=False),
-        _axle("wheel_torque_right", "static mapping of the realized torques (Plant: eq. 15)", kernel=False),
+        _axle("wheel_torque_left", "static mapping of the realized torques (eq. 15)"),
+        _axle("wheel_torque_right", "static mapping of the realized torques (eq. 15)"),
         _axle("shaft_torque_left"),
         _axle("shaft_torque_right"),
         *(_axle(f"clutch_{q}_{c}") for q in ("torque", "slip_speed", "normal_force") for c in ("c1", "c2")),

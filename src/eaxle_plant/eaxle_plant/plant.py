@@ -23,8 +23,7 @@ from numpy.typing import NDArray
 
 from eaxle_model.axle import AxleParams
 from eaxle_model.gears import Ratios
-from eaxle_model.modes import ClutchState, Mode
-from eaxle_model.statics import wheel_torques
+from eaxle_model.modes import Mode
 from eaxle_plant import kernel as k
 from eaxle_plant.driveline import step_integrals, transition_matrices
 from eaxle_plant.layout import AXLE_STATE, OUTPUT_LAYOUT, PARAM_LAYOUT, STATE_LAYOUT, VEHICLE_STATE, D, X, Y
@@ -39,24 +38,10 @@ VEHICLE_STATE_FIELDS = OUTPUT_LAYOUT.message_fields(VEHICLE_STATE)
 OUTPUTS = tuple(OUTPUT_LAYOUT.elements())
 _AXLE_SPAN = OUTPUT_LAYOUT.message_span(AXLE_STATE)
 _VEHICLE_SPAN = OUTPUT_LAYOUT.message_span(VEHICLE_STATE)
-#: The slots the kernel fills, by name (the rest are filled by ``message_values``).
-_INDEX = {e: OUTPUT_LAYOUT.offsets[f.name] + i for f in OUTPUT_LAYOUT if f.kernel for i, e in enumerate(f.elements)}
+#: Every output slot by name.
+_INDEX = OUTPUT_LAYOUT.elements()
 
 
-def realized_mode(state_c1: int, state_c2: int, safe: bool) -> Mode:
-    """The mode the clutches realize (Table 2); SAFE while the plant holds its inputs safe."""
-    if safe:
-        return Mode.SAFE
-    engaged = [s for s in (state_c1, state_c2) if s != ClutchState.OPEN]
-    if not engaged:
-        return Mode.MODE_1
-    if len(engaged) == 2:
-        return Mode.MODE_3
-    return Mode.MODE_2B if engaged[0] == ClutchState.LOCK else Mode.MODE_2A
-
-
-#: realized_mode's code per pair of kernel clutch states (0.0 open, 1.0 slip, 2.0 lock), outside SAFE.
-_MODE_CODE = {(float(s1), float(s2)): int(realized_mode(s1, s2, False)) for s1 in ClutchState for s2 in ClutchState}
 _SAFE = int(Mode.SAFE)
 
 
@@ -79,7 +64,7 @@ def pack(axle: AxleParams, sim: SimParams) -> NDArray[np.float64]:
     integral, dissipation = step_integrals(r, d, v.wheel_inertia, h)
     values = {
         "h_sub": h, "n_sub": sim.substeps, "n_delay": delay_steps(axle, sim),
-        "k_d": r.k_d, "k_o": r.k_o, "k_g": r.k_g,
+        "k_d": r.k_d, "k_o": r.k_o, "k_g": r.k_g, "i_w": r.i_w, "k_1": r.k1, "k_2": r.k2,
         "t_max": mo.t_max, "p_max": mo.p_max, "speed_max": mo.speed_max, "taper": mo.taper,
         "inv_decay": np.exp(-h / d.inverter_time_constant), "inv_mean": lag_mean(d.inverter_time_constant, h),
         "regen": d.regen_fraction,
@@ -197,20 +182,17 @@ class Plant:
         )  # fmt: skip
 
     def read(self, name: str) -> float:
-        """One kernel output by its message field name (``OUTPUTS``; not ``mode`` or ``wheel_torque_*``)."""
+        """One kernel output by its field name (``OUTPUTS``; ``mode`` as a float, never SAFE)."""
         return float(self.y[_INDEX[name]])
 
     def message_values(self, safe: bool) -> tuple[list[Any], list[Any]]:
         """The AxleState and VehicleState values after the header (``AXLE_STATE_FIELDS``, ``VEHICLE_STATE_FIELDS``).
 
-        ``mode`` is the mode the clutches realize (SAFE while ``safe``), ``wheel_torque_*`` the static
-        mapping of the realized motor and clutch torques (eq. 15), the ``clutch_locked_*`` bools.
+        The kernel's outputs with the message's types: ``mode`` the ModeState code the clutches
+        realize (SAFE while ``safe``), the ``clutch_locked_*`` bools.
         """
         v = self.y.tolist()
-        v[Y.mode] = _SAFE if safe else _MODE_CODE[v[Y.clutch_state_c1], v[Y.clutch_state_c2]]
-        v[Y.wheel_torque_left], v[Y.wheel_torque_right] = wheel_torques(
-            self.ratios, v[Y.motor_torque_left], v[Y.motor_torque_right], v[Y.clutch_torque_c1], v[Y.clutch_torque_c2]
-        )
+        v[Y.mode] = _SAFE if safe else int(v[Y.mode])
         v[Y.clutch_locked_c1] = v[Y.clutch_locked_c1] > 0.5
         v[Y.clutch_locked_c2] = v[Y.clutch_locked_c2] > 0.5
         return v[_AXLE_SPAN], v[_VEHICLE_SPAN]

@@ -20,14 +20,14 @@ from typing import ClassVar
 
 from eaxle_model.axle import AxleParams, default_file
 from eaxle_plant.commands import CommandHold, actuators
-from eaxle_plant.driver import Driver
+from eaxle_plant.driver import Driver, DriverOutput
 from eaxle_plant.plant import AXLE_STATE_FIELDS, VEHICLE_STATE_FIELDS, Plant
 from eaxle_plant.scenario import stop_reason
 from eaxle_plant.simparams import NODE, SimParams
 from eaxle_plant.simparams import default_file as sim_defaults
 from eaxle_runtime.host import Host
 from eaxle_runtime.interface import AXLE_CMD, AXLE_STATE, DRIVER_INPUT, MODE, VEHICLE_STATE
-from eaxle_runtime.messages import AxleCommand, AxleState, ModeState, VehicleState
+from eaxle_runtime.messages import AxleCommand, AxleState, DriverInput, ModeState, VehicleState
 
 
 class SimNode:
@@ -49,6 +49,8 @@ class SimNode:
         self.pub_axle = AXLE_STATE.advertise(host)
         self.vehicle_state = host.types.stamped(VehicleState, VEHICLE_STATE_FIELDS)  # from the plant's named outputs
         self.axle_state = host.types.stamped(AxleState, AXLE_STATE_FIELDS)
+        self.driver_input = host.types.stamped(DriverInput, DriverOutput._fields)
+        self.header = host.types.header  # the messages of one step share their header
         AXLE_CMD.subscribe(host, self.on_command)
         MODE.subscribe(host, self.on_mode)
         host.create_timer(1.0 / p.rate_hz, self.on_tick)
@@ -67,17 +69,14 @@ class SimNode:
         cmd, safe = self.hold.inputs(now)
         self.plant.step(*actuators(cmd), self.request.steer_angle)
         t = now * 1e-9
-        self.request = request = self.driver.update(t, self.plant.vx, self.plant.dt)
+        vx = self.plant.vx
+        self.request = request = self.driver.update(t, vx, self.plant.dt)
         axle, vehicle = self.plant.message_values(safe)
-        header = self.host.types.header(now)
+        header = self.header(now)
         self.pub_vehicle.publish(self.vehicle_state(header, vehicle))
-        self.pub_driver.publish(
-            self.pub_driver.msg_type(header=header, steer_angle=request.steer_angle,
-                                     torque_request=request.torque_request, target_speed=request.target_speed,
-                                     park_request=self.params.scenario.park_request)
-        )  # fmt: skip
+        self.pub_driver.publish(self.driver_input(header, request))
         self.pub_axle.publish(self.axle_state(header, axle))
-        reason = stop_reason(self.params.scenario, t, self.plant.vx)
+        reason = stop_reason(self.params.scenario, t, vx)
         if reason is not None:
             self.host.request_stop(reason)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from eaxle_model.modes import Mode
+from eaxle_model.modes import Mode, realized_mode
 from eaxle_model.statics import wheel_torques
 from eaxle_plant import kernel, layout
 from eaxle_plant.driveline import transition_matrices
@@ -55,9 +55,6 @@ def test_outputs_are_the_messages_fields_each_once() -> None:
     axle, vehicle = OUTPUT_LAYOUT.message_span(AXLE_STATE), OUTPUT_LAYOUT.message_span(VEHICLE_STATE)
     assert list(OUTPUTS[axle]) == list(AXLE_STATE_FIELDS) and list(OUTPUTS[vehicle]) == list(VEHICLE_STATE_FIELDS)
     assert len(OUTPUTS) == OUTPUT_LAYOUT.size == len(set(OUTPUTS))
-    # what the plant adds outside the kernel: the mode and the static-mapping wheel torques
-    host = [e for f in OUTPUT_LAYOUT if not f.kernel for e in f.elements]
-    assert host == ["mode", "wheel_torque_left", "wheel_torque_right"]
 
 
 def test_message_span_refuses_scattered_fields() -> None:
@@ -103,17 +100,29 @@ def test_arrays_have_the_layout_sizes_and_values() -> None:
     assert p.x[X.vx] == p.vx == s.initial_speed
 
 
-def test_kernel_fills_exactly_its_outputs() -> None:
-    """After a step every slot the layout gives the kernel is written, and no other."""
+def test_kernel_fills_every_output() -> None:
+    """After a step every slot of the output layout is written."""
     p = Plant(*params(None, {"scenario.initial_speed": 5.0}))
     p.y[:] = np.nan
     p.step(20.0, 10.0, 900.0, 0.0, False, True, 0.02)
     for f in OUTPUT_LAYOUT:
-        values = p.y[OUTPUT_LAYOUT.span(f.name)]
-        assert np.isfinite(values).all() if f.kernel else np.isnan(values).all(), f.name
+        assert np.isfinite(p.y[OUTPUT_LAYOUT.span(f.name)]).all(), f.name
     assert p.read("vx") == p.y[Y.vx] and p.read("fx_rr") == p.y[Y.fx + 3] and p.read("mu_fl") == p.y[Y.mu]
-    with pytest.raises(KeyError):
-        p.read("wheel_torque_left")  # the static mapping is message_values' (not a kernel output)
+
+
+def test_kernel_mode_is_the_realized_mode() -> None:
+    """The mode the kernel reports is Table 2's for the clutch states it reports, in every mode."""
+    seen = set()
+    for f_n1, f_n2, lock1, lock2 in ((0.0, 0.0, False, False), (900.0, 0.0, False, False),
+                                     (0.0, 0.0, True, False), (900.0, 900.0, False, False)):  # fmt: skip
+        p = Plant(*params(None, {"scenario.initial_speed": 5.0}))
+        for _ in range(300):
+            p.step(15.0, 5.0, f_n1, f_n2, lock1, lock2, 0.0)
+            s1, s2 = int(p.read("clutch_state_c1")), int(p.read("clutch_state_c2"))
+            mode = p.message_values(safe=False)[0][AXLE_STATE_FIELDS.index("mode")]
+            assert mode == realized_mode(s1, s2, False)
+            seen.add(mode)
+    assert seen >= {Mode.MODE_1, Mode.MODE_2A, Mode.MODE_2B, Mode.MODE_3}
 
 
 def test_driveline_step_is_phi_x_plus_gamma_u() -> None:
