@@ -12,9 +12,7 @@ ROS 2 parameter files cannot hold empty arrays, so "no patch" is one empty patch
 
 from __future__ import annotations
 
-import bisect
 import itertools
-import math
 
 from eaxle_params.schema import ParameterError, schema, spec
 
@@ -70,32 +68,6 @@ class ScenarioParams:
             raise ParameterError(f"scenario.torque_times must not decrease: {list(self.torque_times)}")
         if self.eval_end < self.eval_start:
             raise ParameterError(f"scenario.eval_end = {self.eval_end} is before eval_start = {self.eval_start}")
-
-
-def steer_angle(s: ScenarioParams, t: float) -> float:
-    """Front road-wheel angle δ_f(t) of the steering profile, rad (positive to the left)."""
-    if s.steer_kind == "none" or t < s.steer_start:
-        return 0.0
-    elapsed = t - s.steer_start
-    if s.steer_kind == "step":
-        angle = s.steer_amplitude
-    elif s.steer_kind == "ramp":
-        angle = s.steer_amplitude * min(elapsed / s.steer_ramp_time, 1.0)
-    else:
-        angle = s.steer_amplitude * math.sin(2.0 * math.pi * s.steer_frequency * elapsed)
-    return angle / s.steer_ratio
-
-
-def profile_torque(s: ScenarioParams, t: float) -> float:
-    """T_Σ request of the torque profile at t: linear between breakpoints, held outside, N·m."""
-    times, values = s.torque_times, s.torque_values
-    k = bisect.bisect_right(times, t)
-    if k == 0:
-        return values[0]
-    if k == len(times):
-        return values[-1]
-    t0, t1 = times[k - 1], times[k]
-    return values[k - 1] + (values[k] - values[k - 1]) * (t - t0) / (t1 - t0)
 
 
 def stop_reason(s: ScenarioParams, t: float, vx: float) -> str | None:

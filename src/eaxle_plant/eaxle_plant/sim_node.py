@@ -43,7 +43,7 @@ class SimNode:
         self.plant = Plant(axle, p)
         self.driver = Driver(p.driver, p.scenario, p.vehicle)
         self.hold = CommandHold(round(p.command_timeout * 1e9))
-        self.request = self.driver.update(0.0, self.plant.vx, 0.0)
+        self.request = self.driver.values(0.0, self.plant.vx, 0.0)  # DriverOutput's fields
         self.pub_vehicle = VEHICLE_STATE.advertise(host)
         self.pub_driver = DRIVER_INPUT.advertise(host)
         self.pub_axle = AXLE_STATE.advertise(host)
@@ -67,10 +67,10 @@ class SimNode:
         """One plant step, then the step's messages, then the stop check."""
         now = self.host.now_ns()
         cmd, safe = self.hold.inputs(now)
-        self.plant.step(*actuators(cmd), self.request.steer_angle)
+        self.plant.step(*actuators(cmd), self.request[0])  # the last request's δ_f
         t = now * 1e-9
         vx = self.plant.vx
-        self.request = request = self.driver.update(t, vx, self.plant.dt)
+        self.request = request = self.driver.values(t, vx, self.plant.dt)
         axle, vehicle = self.plant.message_values(safe)
         header = self.header(now)
         self.pub_vehicle.publish(self.vehicle_state(header, vehicle))

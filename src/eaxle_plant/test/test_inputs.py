@@ -5,17 +5,20 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from numpy.typing import NDArray
 
 from eaxle_model.modes import Mode
 from eaxle_params.schema import ParameterError
+from eaxle_plant import driver as driver_model
 from eaxle_plant import simparams
 from eaxle_plant.commands import SAFE, CommandHold
 from eaxle_plant.driver import Driver
 from eaxle_plant.plant import Plant
-from eaxle_plant.scenario import ScenarioParams, profile_torque, steer_angle, stop_reason
+from eaxle_plant.scenario import ScenarioParams, stop_reason
 from eaxle_plant.vehicle import road_load
 from eaxle_runtime.messages import AxleCommand
 
@@ -26,19 +29,27 @@ def scenario(**overrides: object) -> ScenarioParams:
     return params(None, {f"scenario.{k}": v for k, v in overrides.items()})[1].scenario
 
 
+def profile(**overrides: object) -> NDArray[np.float64]:
+    """The compiled driver's parameter vector of a scenario with ``overrides``."""
+    sim = params(None, {f"scenario.{k}": v for k, v in overrides.items()})[1]
+    return driver_model.parameters(sim.driver, sim.scenario)
+
+
 def test_steering_profiles() -> None:
-    step = scenario(steer_kind="step", steer_amplitude=0.1, steer_start=2.0, steer_ratio=2.0)
-    assert steer_angle(step, 1.999) == 0.0 and steer_angle(step, 2.0) == 0.05 and steer_angle(step, 9.0) == 0.05
-    ramp = scenario(steer_kind="ramp", steer_amplitude=0.1, steer_start=1.0, steer_ramp_time=0.5)
-    assert steer_angle(ramp, 1.25) == pytest.approx(0.05) and steer_angle(ramp, 3.0) == pytest.approx(0.1)
-    sine = scenario(steer_kind="sine", steer_amplitude=0.1, steer_start=1.0, steer_frequency=0.5)
-    assert steer_angle(sine, 1.5) == pytest.approx(0.1) and steer_angle(sine, 2.0) == pytest.approx(0.0, abs=1e-12)
+    step = profile(steer_kind="step", steer_amplitude=0.1, steer_start=2.0, steer_ratio=2.0)
+    angle = driver_model.steer_angle
+    assert angle(step, 1.999) == 0.0 and angle(step, 2.0) == 0.05 and angle(step, 9.0) == 0.05
+    ramp = profile(steer_kind="ramp", steer_amplitude=0.1, steer_start=1.0, steer_ramp_time=0.5)
+    assert angle(ramp, 1.25) == pytest.approx(0.05) and angle(ramp, 3.0) == pytest.approx(0.1)
+    sine = profile(steer_kind="sine", steer_amplitude=0.1, steer_start=1.0, steer_frequency=0.5)
+    assert angle(sine, 1.5) == pytest.approx(0.1) and angle(sine, 2.0) == pytest.approx(0.0, abs=1e-12)
+    assert angle(sine, 1.3) == 0.1 * math.sin(2.0 * math.pi * 0.5 * 0.3)  # the libm sine, bit for bit
 
 
 @given(st.floats(-1.0, 12.0))
 def test_torque_profile_interpolates_and_holds(t: float) -> None:
-    s = scenario(driver="torque_profile", torque_times=[0.0, 2.0, 8.0, 10.0], torque_values=[40.0, 100.0, 100.0, 0.0])
-    value = profile_torque(s, t)
+    p = profile(driver="torque_profile", torque_times=[0.0, 2.0, 8.0, 10.0], torque_values=[40.0, 100.0, 100.0, 0.0])
+    value = driver_model.profile_torque(p, t)
     if t <= 0.0:
         assert value == 40.0
     elif t <= 2.0:
