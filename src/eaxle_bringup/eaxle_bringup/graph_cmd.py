@@ -107,7 +107,7 @@ def wiring(graph: Graph) -> str:
         declared = next((spec for spec in TOPICS if spec.name == name), None)
         rate = "-" if declared is None else (f"{declared.rate_hz:g} Hz" if declared.rate_hz else "events")
         q = top.qos
-        subs = ", ".join(sorted({node for node, _ in top.subscribers} - {"<graph>"})) or "-"
+        subs = ", ".join(sorted(set(top.readers()) - {"<graph>"})) or "-"
         pubs = ", ".join(top.publishers) or "-"
         rows.append((name, top.typename, pubs, rate, f"{q.reliability}/{q.durability}/{q.depth}", subs))
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]) - 1)]

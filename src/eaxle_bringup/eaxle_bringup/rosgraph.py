@@ -131,7 +131,7 @@ def subscriber_counts(graph: Graph, proc: dict[str, str], recorded: set[str], re
     counts: dict[str, int] = {}
     for name, top in graph.topics.items():
         publishing = {proc[n] for n in top.publishers if n in proc}
-        readers = {proc[n] for n, _ in top.subscribers if n in proc}
+        readers = {proc[n] for n in top.readers() if n in proc}
         readers -= {"controller"} & publishing
         counts[name] = len(readers) + int(name in recorded)
     separate = [p for p in set(proc.values()) if p not in ("sim", "controller")]

@@ -35,7 +35,7 @@ from types import FrameType, TracebackType
 from typing import Any, TypeVar
 
 from eaxle_runtime.backend import EMBEDDED, MessageBackend
-from eaxle_runtime.host import RELIABLE, HostBase, NodeClass, Qos, resolve_parameters
+from eaxle_runtime.host import RELIABLE, HostBase, Newest, NodeClass, Qos, resolve_parameters
 from eaxle_runtime.msgs import MessageTypes, message_types
 from eaxle_runtime.schedule import SimTimer, TimerQueue
 
@@ -70,7 +70,8 @@ class Topic:
     """One topic of the graph: its type, publishers, subscribers, offered QoS and publish count.
 
     Its sinks (the recorder's writer, a live view) get every message published with the time,
-    before any subscriber, in the order they were added (:meth:`add_sink`).
+    before any subscriber, in the order they were added (:meth:`add_sink`). Its holders
+    (:meth:`Graph.hold`) are set to each message as it is published, without a callback.
     """
 
     name: str
@@ -78,12 +79,17 @@ class Topic:
     typename: str
     subscribers: list[tuple[str, Callable[[Any], None]]] = dataclasses.field(default_factory=list)
     callbacks: list[Callable[[Any], None]] = dataclasses.field(default_factory=list)  # the subscribers' callbacks
+    holders: list[tuple[str, Newest[Any]]] = dataclasses.field(default_factory=list)  # (node, its holder)
     publishers: list[str] = dataclasses.field(default_factory=list)
     qos: Qos = RELIABLE
     published: int = 0
     latched: deque[Any] | None = None
     sinks: tuple[Sink, ...] = ()
     sink: Sink | None = None  # every sink in one call (what a publish calls); None without sinks
+
+    def readers(self) -> list[str]:
+        """The nodes that take the topic's messages: its subscribers', then its holders'."""
+        return [node for node, _ in self.subscribers] + [node for node, _ in self.holders]
 
     def add_sink(self, sink: Sink) -> None:
         """Give ``sink(t_ns, msg)`` every message published from now on."""
@@ -115,8 +121,8 @@ class _Publisher:
         self.publish = graph._publisher(topic)
 
     def get_subscription_count(self) -> int:
-        """The topic's subscribers and sinks (the recorder, a live view) now."""
-        return len(self._topic.callbacks) + len(self._topic.sinks)
+        """The topic's subscribers, holders and sinks (the recorder, a live view) now."""
+        return len(self._topic.callbacks) + len(self._topic.holders) + len(self._topic.sinks)
 
 
 class _Client:
@@ -180,6 +186,9 @@ class EmbeddedHost(HostBase):
         self, msg_type: type[M], topic: str, callback: Callable[[M], None], qos: Qos = RELIABLE
     ) -> None:
         self._graph.subscribe(msg_type, self._resolve(topic), callback, self._name)
+
+    def hold_newest(self, msg_type: type[M], topic: str, qos: Qos = RELIABLE) -> Newest[M]:
+        return self._graph.hold(msg_type, self._resolve(topic), self._name)
 
     def create_timer(self, period: float, callback: Callable[[], None]) -> SimTimer:
         return self._graph.add_timer(period, callback, self._name)
@@ -287,6 +296,15 @@ class Graph:
         for msg in top.latched or ():
             self._queue.append(([callback], msg, top))  # delivered with the next messages, never re-entrantly
 
+    def hold(self, msg_type: type[M], name: str, node: str = "<graph>") -> Newest[M]:
+        """The newest message of ``name`` and its publish time, set as each is published (a latched one at once)."""
+        top = self.topic(name, msg_type)
+        newest: Newest[M] = Newest()
+        if top.latched:
+            newest.message, newest.received = top.latched[-1], self.now_ns
+        top.holders.append((node, newest))
+        return newest
+
     def on_topic(self, hook: Callable[[Topic], None]) -> None:
         """Call ``hook`` for every topic, existing and future (the recorder uses it)."""
         self._on_topic.append(hook)
@@ -357,14 +375,18 @@ class Graph:
         self._publisher(top)(msg)
 
     def _publisher(self, top: Topic) -> Callable[[Any], None]:
-        """``publish(msg)`` on ``top``: count, record, latch, queue, and deliver unless a callback is running."""
+        """``publish(msg)`` on ``top``: count, record, hold, latch, queue, and deliver unless a callback is running."""
         append = self._queue.append
-        callbacks = top.callbacks
+        callbacks, holders = top.callbacks, top.holders
 
         def publish(msg: Any) -> None:
             top.published += 1
+            now = self.now_ns
             if top.sink is not None:
-                top.sink(self.now_ns, msg)
+                top.sink(now, msg)
+            for _, newest in holders:
+                newest.message = msg
+                newest.received = now
             if top.latched is not None:
                 top.latched.append(msg)
             append((callbacks, msg, top))

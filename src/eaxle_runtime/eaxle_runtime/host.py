@@ -83,6 +83,16 @@ class Publisher(Protocol, Generic[M]):
         """
 
 
+class Newest(Generic[M]):
+    """The newest message of one topic and when it arrived on the host's clock (both None before the first)."""
+
+    __slots__ = ("message", "received")
+
+    def __init__(self) -> None:
+        self.message: M | None = None
+        self.received: int | None = None
+
+
 class Timer(Protocol):
     """A periodic callback on the run's clock."""
 
@@ -136,6 +146,13 @@ class Host(Protocol):
         self, msg_type: type[M], topic: str, callback: Callable[[M], None], qos: Qos = RELIABLE
     ) -> None:
         """Call ``callback(msg)`` for every message on ``topic``."""
+
+    def hold_newest(self, msg_type: type[M], topic: str, qos: Qos = RELIABLE) -> Newest[M]:
+        """The newest message on ``topic`` and its arrival time, kept current: a sample-and-hold reader.
+
+        A subscription whose callback keeps the message (rclpy); the embedded graph keeps it
+        without a callback. A periodic node reads it in its timer.
+        """
 
     def create_timer(self, period: float, callback: Callable[[], None]) -> Timer:
         """Call ``callback()`` every ``period`` seconds of the run's clock, first at ``now + period``."""
@@ -237,6 +254,17 @@ class HostBase(abc.ABC):
     def create_subscription(
         self, msg_type: type[M], topic: str, callback: Callable[[M], None], qos: Qos = RELIABLE
     ) -> None: ...
+
+    def hold_newest(self, msg_type: type[M], topic: str, qos: Qos = RELIABLE) -> Newest[M]:
+        newest: Newest[M] = Newest()
+        now = self.now_ns
+
+        def keep(msg: M) -> None:
+            newest.message = msg
+            newest.received = now()
+
+        self.create_subscription(msg_type, topic, keep, qos)
+        return newest
 
     @abc.abstractmethod
     def create_timer(self, period: float, callback: Callable[[], None]) -> Timer: ...

@@ -15,7 +15,7 @@ import dataclasses
 from collections.abc import Callable
 from typing import Any, ClassVar, Generic, Protocol, TypeVar
 
-from eaxle_runtime.host import RELIABLE, Client, Host, Publisher, Qos
+from eaxle_runtime.host import RELIABLE, Client, Host, Newest, Publisher, Qos
 from eaxle_runtime.messages import (
     AxleCommand,
     AxleState,
@@ -62,6 +62,10 @@ class TopicSpec(Generic[M]):
     def subscribe(self, host: Host, callback: Callable[[M], None]) -> None:
         """``host.create_subscription`` for this topic."""
         host.create_subscription(self.type, self.name, callback, self.qos)
+
+    def hold(self, host: Host) -> Newest[M]:
+        """``host.hold_newest`` for this topic."""
+        return host.hold_newest(self.type, self.name, self.qos)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -136,25 +136,18 @@ class Latest:
     """The newest message of each topic and when it arrived: a sample-and-hold reader for a periodic node.
 
     ``messages[i]`` is topic *i*'s newest message (None before the first), :meth:`age` the age of
-    the oldest of them on the host's clock (infinite while one has never arrived).
+    the oldest of them on the host's clock (infinite while one has never arrived). The host keeps
+    them (:meth:`~eaxle_runtime.host.Host.hold_newest`).
     """
 
     def __init__(self, host: Host, topics: Sequence[TopicSpec[Any]]) -> None:
-        self._host = host
-        self.messages: list[Any] = [None] * len(topics)
-        self.received: list[int | None] = [None] * len(topics)
-        for i, spec in enumerate(topics):
-            spec.subscribe(host, self._keeper(i))
+        self._held = [spec.hold(host) for spec in topics]
 
-    def _keeper(self, i: int) -> Callable[[Any], None]:
-        messages, received, now = self.messages, self.received, self._host.now_ns
-
-        def keep(msg: Any) -> None:
-            messages[i] = msg
-            received[i] = now()
-
-        return keep
+    @property
+    def messages(self) -> list[Any]:
+        """Each topic's newest message (None before the first)."""
+        return [held.message for held in self._held]
 
     def age(self, now_ns: int) -> float:
         """Seconds since the oldest of the newest messages arrived (inf while a topic never delivered)."""
-        return max(math.inf if r is None else (now_ns - r) * 1e-9 for r in self.received)
+        return max(math.inf if h.received is None else (now_ns - h.received) * 1e-9 for h in self._held)

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from eaxle_runtime.graph import Graph
-from eaxle_runtime.host import Host
+from eaxle_runtime.host import LATCHED, Host
 from eaxle_runtime.interface import TopicSpec
 from eaxle_runtime.messages import Frame, Header, Time
 from eaxle_runtime.sync import ApproximateTime, ExactTime, Latest, stamp_ns
@@ -155,3 +155,30 @@ def test_latest_holds_the_newest_message_and_its_age() -> None:
         g.publish("/b", frame(0, 3))
         assert [m.id for m in node.latest.messages] == [1, 3]
         assert node.latest.age(5 * MS) == pytest.approx(0.005)
+
+
+def test_held_topics_count_as_read_and_a_latched_message_is_held_at_once() -> None:
+    """A holder is a reader of its topic (the graph tools, the publisher's count) and gets a latched message."""
+    latched = TopicSpec("/latched", Frame, ("test",), 0.0, "a latched input", LATCHED)
+    with Graph() as g:
+        g.topic(latched.name, Frame, latched.qos, offered=True)
+        g.publish(latched.name, frame(0, 7))
+        g.now_ns = MS
+
+        class Late:
+            NAME: ClassVar[str] = "late"
+            DEFAULTS: ClassVar[tuple[Path, ...]] = ()
+
+            def __init__(self, host: Host) -> None:
+                self.latest = Latest(host, (latched, A))
+
+            def close(self) -> None:
+                pass
+
+        node: Any = g.add(Late)
+        assert node.latest.messages[0].id == 7 and node.latest.messages[1] is None
+        assert g.topics[latched.name].readers() == ["late"] and g.topics[A.name].readers() == ["late"]
+        publisher = g.hosts["late"].create_publisher(Frame, A.name)
+        assert publisher.get_subscription_count() == 1
+        g.publish(A.name, frame(MS, 8))
+        assert node.latest.messages[1].id == 8 and node.latest.age(3 * MS) == pytest.approx(0.002)

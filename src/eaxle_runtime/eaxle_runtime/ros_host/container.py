@@ -168,11 +168,11 @@ class ContainerGraph(Graph):
                 out = Outbound(self.rclpy_nodes[top.publishers[0]].create_publisher(cls, name, qos), name)
                 self.outbound.append(out)
                 top.add_sink(_to_ros(out))
-            elif top.subscribers:
+            elif top.readers():
                 qos = qos_profile(dataclasses.replace(declared, depth=1) if name in LATEST_ONLY else declared)
                 inbound.append((name == STEP_TOPIC, name, top, cls, qos))
         for _, name, top, cls, qos in sorted(inbound, key=lambda entry: entry[0]):
-            node = self.rclpy_nodes[top.subscribers[0][0]]
+            node = self.rclpy_nodes[top.readers()[0]]
             node.create_subscription(cls, name, self._inbound(top, name == STEP_TOPIC), qos)
 
     def _inbound(self, top: Any, step: bool) -> Callable[[Any], None]:
