@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from eaxle_params.schema import schema, spec
-from eaxle_plant.jitcache import stamp, stamped_njit, vector
+from eaxle_plant.jitcache import machine_code, stamp, stamped_njit, vector
 from eaxle_plant.scenario import DRIVERS, STEER_KINDS, ScenarioParams
 from eaxle_plant.vehicle import VehicleParams, road_load
 
@@ -122,11 +122,11 @@ class Driver:
         self.p = parameters(params, scenario)
         trim = vehicle.wheel_radius * road_load(vehicle, scenario.target_speed, scenario.grade)
         self.integral = np.array([min(max(trim, 0.0), params.torque_max)])
-        request(self.p, self.integral.copy(), 0.0, 0.0, 0.0)  # compile (or load) now, not in the first step
+        self._request = machine_code(request, (self.p, self.integral.copy(), 0.0, 0.0, 0.0))  # compiled now
 
     def values(self, t: float, vx: float, dt: float) -> tuple[float, float, float, bool]:
         """The request at time t for measured speed vx, in DriverOutput's order; dt is the time since the last."""
-        return request(self.p, self.integral, t, vx, dt)  # type: ignore[no-any-return]
+        return self._request(self.p, self.integral, t, vx, dt)
 
     def update(self, t: float, vx: float, dt: float) -> DriverOutput:
         """:meth:`values` as a DriverOutput."""

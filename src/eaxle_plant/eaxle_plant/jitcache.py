@@ -30,6 +30,7 @@ from numba.extending import register_jitable
 from numpy.typing import NDArray
 
 F = TypeVar("F", bound=Callable[..., Any])
+R = TypeVar("R")
 
 
 def stamp(modules: Iterable[ModuleType], frozen: Iterable[str]) -> str:
@@ -78,3 +79,15 @@ def stamped_njit(key: str) -> Callable[[F], F]:
         return dispatcher  # type: ignore[no-any-return]
 
     return compiled
+
+
+def machine_code(dispatcher: Callable[..., R], example: tuple[Any, ...]) -> Callable[..., R]:
+    """``dispatcher``'s compiled code for the argument types of ``example`` (compiled or loaded now).
+
+    Called directly it skips numba's per-call type dispatch; it converts each argument to its type
+    in the signature as the dispatcher's own entry does, so the caller must pass the types
+    ``example`` has (float64 vectors for the arrays: an array of another dtype is not checked).
+    """
+    dispatcher(*example)
+    jit: Any = dispatcher
+    return jit.get_overload(tuple(jit.typeof_pyval(value) for value in example))  # type: ignore[no-any-return]

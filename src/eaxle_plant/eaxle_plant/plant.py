@@ -26,6 +26,7 @@ from eaxle_model.gears import Ratios
 from eaxle_model.modes import Mode
 from eaxle_plant import kernel as k
 from eaxle_plant.driveline import step_integrals, transition_matrices
+from eaxle_plant.jitcache import machine_code
 from eaxle_plant.layout import AXLE_STATE, OUTPUT_LAYOUT, PARAM_LAYOUT, STATE_LAYOUT, VEHICLE_STATE, D, X, Y
 from eaxle_plant.simparams import SimParams
 from eaxle_plant.tire import peak_input
@@ -154,6 +155,8 @@ class Plant:
         self.p = pack(axle, sim)
         self.x = initial_state(axle, sim)
         self.y = np.zeros(OUTPUT_LAYOUT.size)
+        # the kernel's machine code for these argument types (compiled or loaded from numba's cache now)
+        self._step = machine_code(k.step, (self.x.copy(), self.p, self.y.copy(), 0.0, 0.0, 0.0, 0.0, False, False, 0.0))
 
     @property
     def time(self) -> float:
@@ -175,11 +178,8 @@ class Plant:
         lock_c2: bool,
         steer: float,
     ) -> None:
-        """Advance by one plant step 1/rate_hz under held commands (kernel.step)."""
-        k.step(
-            self.x, self.p, self.y, float(t_m_left), float(t_m_right), float(f_n_c1), float(f_n_c2),
-            bool(lock_c1), bool(lock_c2), float(steer),
-        )  # fmt: skip
+        """Advance by one plant step 1/rate_hz under held commands (kernel.step; numbers and truth values)."""
+        self._step(self.x, self.p, self.y, t_m_left, t_m_right, f_n_c1, f_n_c2, lock_c1, lock_c2, steer)
 
     def read(self, name: str) -> float:
         """One kernel output by its field name (``OUTPUTS``; ``mode`` as a float, never SAFE)."""

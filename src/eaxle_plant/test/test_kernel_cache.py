@@ -46,7 +46,9 @@ def edit(path: Path, old: str, new: str) -> None:
 
 
 def test_stamp_covers_the_compiled_in_sources_and_the_layouts() -> None:
-    assert stamp(kernel.COMPILED_IN, (lay.describe() for lay in layout.LAYOUTS)) == kernel.CACHE_STAMP
+    frozen = [*(lay.describe() for lay in layout.LAYOUTS), repr(kernel.MODE_OF_STATES)]
+    assert stamp(kernel.COMPILED_IN, frozen) == kernel.CACHE_STAMP
+    assert stamp(kernel.COMPILED_IN, frozen[:-1]) != kernel.CACHE_STAMP  # the mode table is frozen in too
     assert stamp(kernel.COMPILED_IN, ["another layout"]) != kernel.CACHE_STAMP
     # every function compiled in from another module is covered by the stamp
     modules = {v.py_func.__module__ for v in vars(kernel).values() if hasattr(v, "py_func")}
