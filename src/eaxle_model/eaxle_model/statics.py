@@ -36,7 +36,7 @@ def wheel_torques(
 def wheel_torques_of(
     i_w: float, k_1: float, k_2: float, t_m_left: Num, t_m_right: Num, t_c1: Num | float, t_c2: Num | float
 ) -> tuple[Num, Num]:
-    """:func:`wheel_torques` with the ratios i_w, k_1, k_2 given as numbers (what compiled code calls)."""
+    """(T_wL, T_wR) of eqs. 14–15 with the ratios i_w, k_1, k_2 given as numbers (what compiled code calls)."""
     t_w_left = i_w * t_m_left - k_1 * t_c1 + k_2 * t_c2
     t_w_right = i_w * t_m_right + k_2 * t_c1 - k_1 * t_c2
     return t_w_left, t_w_right
