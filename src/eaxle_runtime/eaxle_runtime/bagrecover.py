@@ -189,7 +189,12 @@ class _Copy:
         self.bytes += len(rec)
 
     def flush(self) -> None:
-        self.out.write_chunk([(cid, recs, times) for cid, (recs, times) in self.groups.items()])
+        """The messages found since the last chunk as one chunk, each channel's in log-time order."""
+        chunk = []
+        for cid, (recs, times) in self.groups.items():
+            order = sorted(range(len(times)), key=times.__getitem__)  # stable: a file's own order among equals
+            chunk.append((cid, [recs[i] for i in order], [times[i] for i in order]))
+        self.out.write_chunk(chunk)
         self.groups.clear()
         self.bytes = 0
 

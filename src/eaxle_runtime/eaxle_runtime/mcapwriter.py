@@ -166,15 +166,16 @@ class McapWriter:
         """One chunk, then its message indexes: per channel id, its whole message records and their log times.
 
         The records of a channel are laid out together, in the order given (readers order
-        messages by log time through the indexes, as the MCAP specification lets writers group them).
+        messages by log time through the indexes, as the MCAP specification lets writers group them);
+        a channel's log times must not decrease (its first and last are the chunk's bounds).
         """
         groups = [(cid, records, times) for cid, records, times in channels if records]
         if not groups:
             return
         blobs = [b"".join(records) for _, records, _ in groups]
         size = sum(map(len, blobs))
-        t_first = min(min(times) for _, _, times in groups)
-        t_last = max(max(times) for _, _, times in groups)
+        t_first = min([times[0] for _, _, times in groups])
+        t_last = max([times[-1] for _, _, times in groups])
         crc = 0
         for blob in blobs:
             crc = zlib.crc32(blob, crc)
@@ -194,8 +195,7 @@ class McapWriter:
             pairs: list[int] = [0] * (2 * n)  # (log time, offset) per message, interleaved without a loop
             pairs[::2] = times
             pairs[1::2] = offsets
-            body = struct.pack(f"<{2 * n}Q", *pairs)
-            rec = _RECORD.pack(OP_MESSAGE_INDEX, 2 + 4 + len(body)) + _U16.pack(cid) + _U32.pack(len(body)) + body
+            rec = struct.pack(f"<BQHI{2 * n}Q", OP_MESSAGE_INDEX, 2 + 4 + 16 * n, cid, 16 * n, *pairs)  # one record
             positions.append((cid, at))
             indexes.append(rec)
             at += len(rec)

@@ -11,7 +11,7 @@ import yaml
 from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
 from mcap.records import Chunk, Message
-from mcap.stream_reader import breakup_chunk
+from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap_ros2.decoder import DecoderFactory
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
@@ -211,6 +211,41 @@ def test_a_footerless_bag_of_another_writer(tmp_path: Path) -> None:
         == original["topics_with_message_count"][0]["topic_metadata"]["type_description_hash"]
     )
     assert rosbags_counts(bag) == metadata_counts(bag) == {"/a": result.messages}
+
+
+def test_log_times_out_of_order_are_recovered_in_order_within_their_chunk_bounds(tmp_path: Path) -> None:
+    """Another writer's channel whose log times go back and forth: each recovered chunk is ordered and bounds them."""
+    g = Graph()
+    bag = tmp_path / "shuffled"
+    writer = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer.open()
+    conn = writer.add_connection("/a", Clock.__msgtype__, typestore=g.types.store)
+    times = [(k * 7919) % 3001 * 1_000_000 + 1_000_000 for k in range(3001)]  # a permutation of 1 … 3001 ms
+    for t in times:
+        writer.write(conn, t, g.types.store.serialize_cdr(Clock(clock=EMBEDDED.time(t)), Clock.__msgtype__))
+    writer.close()
+    (mcap_file,) = bag.glob("*.mcap")
+    with mcap_file.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None
+    first = summary.chunk_indexes[0]  # the file cut after its first chunk: rebuilt, not kept
+    mcap_file.write_bytes(mcap_file.read_bytes()[: first.chunk_start_offset + first.chunk_length])
+    (bag / "metadata.yaml").unlink()
+    result = recover(bag)
+    kept = [t for t in times if first.message_start_time <= t <= first.message_end_time]
+    assert 0 < result.messages <= len(kept)
+    with mcap_file.open("rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        summary = reader.get_summary()
+        assert summary is not None
+        for index in summary.chunk_indexes:
+            f.seek(index.chunk_start_offset)
+            chunk = next(r for r in StreamReader(f, skip_magic=True, emit_chunks=True).records if isinstance(r, Chunk))
+            logged = [r.log_time for r in breakup_chunk(chunk) if isinstance(r, Message)]
+            assert logged == sorted(logged)
+            assert (index.message_start_time, index.message_end_time) == (logged[0], logged[-1])
+        recovered = sorted(m.log_time for _, _, m in reader.iter_messages())
+        assert len(recovered) == result.messages and set(recovered) <= set(kept)
 
 
 def test_a_bare_mcap_file_is_rebuilt_in_place(tmp_path: Path) -> None:
