@@ -65,6 +65,32 @@ def _typename(cls: type[Any]) -> str:
 Sink = Callable[[int, Any], None]
 
 
+class Deadline:
+    """When a recorder's logs are due: ``due(t_ns)`` runs once a logged message is published at or after ``at``."""
+
+    __slots__ = ("at", "due")
+
+    def __init__(self, at: int, due: Callable[[int], None]) -> None:
+        self.at = at
+        self.due = due
+
+
+class Log:
+    """A recorder's keep of one topic: the graph appends every message published and its time, no call per message.
+
+    After appending a message published at or after ``deadline.at`` it calls ``deadline.due(t_ns)``
+    (which writes what the logs hold and sets the next deadline); the publishing callback fails if
+    that raises.
+    """
+
+    __slots__ = ("deadline", "keep", "stamp")
+
+    def __init__(self, messages: list[Any], times: list[int], deadline: Deadline) -> None:
+        self.keep = messages.append
+        self.stamp = times.append
+        self.deadline = deadline
+
+
 @dataclasses.dataclass
 class Topic:
     """One topic of the graph: its type, publishers, subscribers, offered QoS and publish count.
@@ -86,6 +112,7 @@ class Topic:
     latched: deque[Any] | None = None
     sinks: tuple[Sink, ...] = ()
     sink: Sink | None = None  # every sink in one call (what a publish calls); None without sinks
+    log: Log | None = None  # a recorder's keep of the messages (Graph.keep_log)
 
     def readers(self) -> list[str]:
         """The nodes that take the topic's messages: its subscribers', then its holders'."""
@@ -121,8 +148,9 @@ class _Publisher:
         self.publish = graph._publisher(topic)
 
     def get_subscription_count(self) -> int:
-        """The topic's subscribers, holders and sinks (the recorder, a live view) now."""
-        return len(self._topic.callbacks) + len(self._topic.holders) + len(self._topic.sinks)
+        """The topic's subscribers, holders, sinks (a live view) and log (the recorder) now."""
+        top = self._topic
+        return len(top.callbacks) + len(top.holders) + len(top.sinks) + (top.log is not None)
 
 
 class _Client:
@@ -305,6 +333,12 @@ class Graph:
         top.holders.append((node, newest))
         return newest
 
+    def keep_log(self, top: Topic, log: Log | None) -> None:
+        """Have ``log`` keep every message of ``top`` published from now on (None: stop); one log per topic."""
+        if log is not None and top.log is not None:
+            raise GraphError(f"topic {top.name} is already recorded")
+        top.log = log
+
     def on_topic(self, hook: Callable[[Topic], None]) -> None:
         """Call ``hook`` for every topic, existing and future (the recorder uses it)."""
         self._on_topic.append(hook)
@@ -375,7 +409,7 @@ class Graph:
         self._publisher(top)(msg)
 
     def _publisher(self, top: Topic) -> Callable[[Any], None]:
-        """``publish(msg)`` on ``top``: count, record, hold, latch, queue, and deliver unless a callback is running."""
+        """``publish(msg)`` on ``top``: count, sink, log, hold, latch, queue, and deliver unless a callback is running."""
         append = self._queue.append
         callbacks, holders = top.callbacks, top.holders
 
@@ -384,6 +418,12 @@ class Graph:
             now = self.now_ns
             if top.sink is not None:
                 top.sink(now, msg)
+            log = top.log
+            if log is not None:
+                log.keep(msg)
+                log.stamp(now)
+                if now >= log.deadline.at:
+                    log.deadline.due(now)
             for _, newest in holders:
                 newest.message = msg
                 newest.received = now

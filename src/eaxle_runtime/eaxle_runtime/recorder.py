@@ -42,6 +42,7 @@ from typing import Any
 
 from eaxle_runtime import bagmeta
 from eaxle_runtime.cdr import Head, compile_serializer
+from eaxle_runtime.graph import Deadline, Log
 from eaxle_runtime.mcapwriter import McapWriter, message_prefix
 from eaxle_runtime.msgs import MessageTypes
 
@@ -150,11 +151,11 @@ class Recorder:
         except OSError as exc:
             raise RecorderError(f"cannot create {self.file}: {exc.strerror or exc}") from exc
         self._topics: list[Any] = []  # the graph's Topic objects, channel id = index + 1
-        self._sinks: list[tuple[Any, Callable[[int, Any], None]]] = []  # (topic, this recorder's sink on it)
+        self._logged: list[Any] = []  # the topics this recorder's logs keep
         self._entries: list[tuple[str, str, dict[str, Any], str]] = []  # name, type, QoS profile, hash
         self._schemas: dict[str, int] = {}
         self._pending: list[_Pending] = []  # per channel, in channel id order
-        self._deadline = self.FLUSH_NS
+        self._deadline = Deadline(self.FLUSH_NS, self._flush)  # the next chunk is due at the first message after
         self._custom: dict[str, str] = {}
         self._graph: Any = None
         self._failure: OSError | None = None
@@ -214,28 +215,18 @@ class Recorder:
         serialize = compile_serializer(self.types.store, top.typename, _record_head(channel_id))
         pending = _Pending(channel_id, top.name, serialize)
         self._pending.append(pending)
-        sink = self._sink(pending.messages.append, pending.times.append)
-        self._sinks.append((top, sink))
-        top.add_sink(sink)
-
-    def _sink(self, keep: Callable[[Any], None], stamp: Callable[[int], None]) -> Callable[[int, Any], None]:
-        def sink(t_ns: int, msg: Any) -> None:
-            keep(msg)
-            stamp(t_ns)
-            if t_ns >= self._deadline:
-                self._flush(t_ns)
-
-        return sink
+        self._graph.keep_log(top, Log(pending.messages, pending.times, self._deadline))
+        self._logged.append(top)
 
     def _flush(self, t_ns: int | None = None) -> None:
         """Write the pending messages as one chunk (``t_ns``: the time of the last of them).
 
-        From a sink (``t_ns`` given), a message that could not be serialized stops the run here:
-        :class:`RecorderError` names it (the publishing callback fails, as it would have
-        serializing the message itself).
+        From a publish (``t_ns`` given: the deadline), a message that could not be serialized stops
+        the run here: :class:`RecorderError` names it (the publishing callback fails, as it would
+        have serializing the message itself).
         """
         if t_ns is not None:
-            self._deadline = t_ns + self.FLUSH_NS
+            self._deadline.at = t_ns + self.FLUSH_NS
         refused = len(self._refused)
         try:
             if self._failure is None:
@@ -256,10 +247,10 @@ class Recorder:
             self._graph.request_stop(f"the bag writer failed: {exc.strerror or exc}")
 
     def _detach(self) -> None:
-        """Take the recorder's sinks off their topics (the others stay)."""
-        for top, sink in self._sinks:
-            top.remove_sink(sink)
-        self._sinks.clear()
+        """Take the recorder's logs off their topics (the sinks stay)."""
+        for top in self._logged:
+            self._graph.keep_log(top, None)
+        self._logged.clear()
 
     def set_custom_data(self, key: str, value: str) -> None:
         """A key/value string of metadata.yaml's custom_data (run information), in the MCAP file at once."""

@@ -361,3 +361,13 @@ def test_message_indexes_point_at_their_messages(tmp_path: Path) -> None:
             at += 9 + length
         assert at == chunk_end + ci.message_index_length
     assert summary.statistics is not None and seen == summary.statistics.message_count == 2 * 3 * 2000
+
+
+def test_a_recorder_is_a_subscription_of_every_topic_it_records(tmp_path: Path) -> None:
+    """A node that builds a message only for its takers (the CAN mirror) sees the recorder as one."""
+    g, rec = recorded_graph(tmp_path / "bag")
+    with g:
+        publisher = g.add(Ticker).pub
+        assert publisher.get_subscription_count() == 1  # the recorder alone
+        rec.close()  # detached: the topic has no taker left
+        assert publisher.get_subscription_count() == 0
