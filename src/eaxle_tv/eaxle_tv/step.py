@@ -27,6 +27,12 @@ The numeric part (everything but the mode queue and the stick-slip guard's looku
 compiled call, :func:`control_step`, whose state is a float64 vector (:data:`N_STATE` values);
 it calls the compiled functions the modules above define, so the arithmetic is written once.
 
+A step takes its inputs as one positional tuple (:data:`Inputs`) and returns the compiled call's
+tuple as it is (:data:`Outputs`, laid out as :class:`StepResult`'s fields): the AxleCommand fields
+in message order (:data:`COMMAND_FIELDS`), then the rest of TvStatus's, so that both messages are
+built from two slices of it (:data:`STATUS_START`, :data:`STATUS_FIELDS`) with no keyword call and
+no intermediate object. ``StepResult._make(out)`` names the values for a reader (tests, tools).
+
 Only ``solve_time`` reads a clock, and only when given one (``clock``): the wall-clock time of the
 compiled call; without a clock the result of a step depends on its inputs alone.
 """
@@ -47,16 +53,14 @@ from eaxle_params.schema import schema, spec
 from eaxle_plant.jitcache import stamp, stamped_njit
 from eaxle_tv import clip as clip_module
 from eaxle_tv import closedform, clutchcmd, traction, yawcontrol
-from eaxle_tv.allocation import Allocation, Allocator, AllocatorParams
-from eaxle_tv.clutchcmd import ClutchCommand, ClutchCommandParams
+from eaxle_tv.allocation import Allocator, AllocatorParams
+from eaxle_tv.clutchcmd import ClutchCommandParams
 from eaxle_tv.stickguard import StickGuard, StickGuardParams
-from eaxle_tv.traction import TractionOutput, TractionParams
+from eaxle_tv.traction import TractionParams
 from eaxle_tv.vehicle import VehicleModel
-from eaxle_tv.yawcontrol import ReferenceParams, TvOutput, YawControlParams
+from eaxle_tv.yawcontrol import ReferenceParams, YawControlParams
 
 NS = 1e-9
-#: Enum members of the per-step path (a member lookup costs more than the comparison).
-_SAFE, _SLIP, _C1 = Mode.SAFE, Mode.MODE_2A, Clutch.C1
 
 #: The modules whose functions the compiled step calls (their own stamps cover what they compile in).
 COMPILED_IN = tuple({
@@ -67,8 +71,9 @@ COMPILED_IN = tuple({
 _compiled = stamped_njit(stamp(COMPILED_IN, ()))
 clip = _compiled(clip_module.clip)
 
-#: Mode codes, frozen into the machine code.
-_SAFE_CODE, _MODE_1_CODE, _LOCK_CODE, _C1_CODE = int(Mode.SAFE), int(Mode.MODE_1), int(Mode.MODE_2B), int(Clutch.C1)
+#: Mode and clutch codes (ModeState's), frozen into the machine code and compared on the per-step path.
+_SAFE_CODE, _MODE_1_CODE = int(Mode.SAFE), int(Mode.MODE_1)
+_SLIP_CODE, _LOCK_CODE, _C1_CODE = int(Mode.MODE_2A), int(Mode.MODE_2B), int(Clutch.C1)
 
 #: The state vector of the compiled step: the :class:`~eaxle_tv.yawcontrol.TvState` fields, the
 #: :class:`~eaxle_tv.traction.WheelSlip` fields of the left and the right wheel, the
@@ -94,31 +99,57 @@ class AllocatorConfig:
 
 
 class StepResult(NamedTuple):
-    """What one step decided: the AxleCommand and TvStatus contents."""
+    """What one step decided, named: the layout of :data:`Outputs` (``StepResult._make(out)``).
 
-    mode: Mode  # the mode the step ran in
-    allocation: Allocation
-    clutch: ClutchCommand
-    tv: TvOutput
-    traction: TractionOutput
-    delta_tw_max_mode1: float  # feasible |ΔT_w| at the step's T_Σ* (eq. 23), N·m
+    The first eleven fields are AxleCommand's in message order (:data:`COMMAND_FIELDS`); TvStatus
+    is ``t_sum_request`` onward (:data:`STATUS_START`), its T_Σ* named ``t_sum`` there
+    (:data:`STATUS_FIELDS`).
+    """
+
+    mode: int  # the mode the step ran in, a ModeState MODE_* code
+    motor_torque_left: float  # T_mL*, N·m
+    motor_torque_right: float  # T_mR*, N·m
+    clutch_torque_c1: float  # T_c* of C1 in the static-mapping sign (eq. 15), N·m
+    clutch_torque_c2: float  # T_c* of C2, N·m
+    clutch_normal_force_c1: float  # F_N* of C1 (inverse of eq. 46, lead against eq. 44's lag), N
+    clutch_normal_force_c2: float  # F_N* of C2, N
+    clutch_lock_c1: bool
+    clutch_lock_c2: bool
+    t_sum_request: float  # T_Σ*, N·m
+    delta_tw_request: float  # ΔT_w* of the yaw controller, N·m
+    yaw_rate_ref: float  # after lag and saturation, rad/s
+    yaw_rate_ref_linear: float  # after lag, before saturation, rad/s
+    yaw_rate_error: float  # yaw_rate_ref − measured, rad/s
+    delta_tw_allocated: float  # ΔT_w the commands realize (eq. 19), N·m
+    delta_tw_max_mode1: float  # feasible |ΔT_w| toward the request at T_Σ* (eq. 23), N·m
     delta_tw_max_mode2a: float  # (eq. 30), N·m
-    solve_time: float  # s of wall clock for the allocation (0 without a clock)
+    t_sum_allocated: float  # T_Σ the commands realize (eq. 18), N·m
+    saturated: bool  # the allocation could not meet (T_Σ*, ΔT_w*)
+    solve_time: float  # s of wall clock for the compiled call (0 without a clock)
 
 
-#: One step's inputs, :meth:`ControlStep.step`'s after the stamp, in its order.
+#: AxleCommand's fields after the header, in message order: ``out[:len(COMMAND_FIELDS)]``.
+COMMAND_FIELDS = StepResult._fields[: StepResult._fields.index("delta_tw_request") + 1]
+#: Where TvStatus's values start in :data:`Outputs` (T_Σ*, shared with AxleCommand), and its fields from there.
+STATUS_START = StepResult._fields.index("t_sum_request")
+STATUS_FIELDS = ("t_sum", *StepResult._fields[STATUS_START + 1 :])
+_SOLVE_TIME = StepResult._fields.index("solve_time")
+
+#: One step's inputs, in this order: δ_f, T_Σ* (DriverInput); v_x, r (VehicleState); ω_mL, ω_mR,
+#: Δω_c1, Δω_c2 (AxleState); a_x (VehicleState); ω_wL, ω_wR, T_sL, T_sR, F_N1, F_N2, locked C1,
+#: locked C2 (AxleState). Units and signs: :meth:`ControlStep.step`.
 Inputs = tuple[
     float, float, float, float, float, float, float, float, float, float, float, float, float, float, float,
     bool, bool,
 ]
+_V_X, _SLIP_C1, _SLIP_C2 = 2, 6, 7
 #: The inputs of a car at rest with open clutches (the warm-up call).
 AT_REST: Inputs = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False, False)
 
-#: One step's outputs: the Allocation, ClutchCommand, TvOutput and TractionOutput fields, then the
-#: feasible |ΔT_w| of Mode 1 (eq. 23) and Mode 2A (eq. 30).
+#: One step's outputs, the :class:`StepResult` fields in order.
 Outputs = tuple[
-    float, float, float, float, float, float, bool, bool, float, float, bool, bool, float, float, float, float,
-    float, float, float, float, float, float, float, float,
+    int, float, float, float, float, float, float, bool, bool, float, float, float, float, float, float, float,
+    float, float, bool, float,
 ]
 
 
@@ -142,7 +173,8 @@ def control_step(
     ``s`` is the state (:data:`N_STATE` values, updated in place); ``ramp`` the SAFE ramp per step,
     N·m; ``yaw_speed`` the speed above which the yaw controller acts; ``clutch_limit`` the stick-slip
     guard's bound on a slipping clutch's |T_c| (in Mode 2B, once locked, the lock's holding capacity at
-    the measured normal force takes its place); ``inputs`` :meth:`ControlStep.step`'s, in its order.
+    the measured normal force takes its place); ``inputs`` :data:`Inputs`. Returns :data:`Outputs`
+    (``solve_time`` 0).
     """
     (
         steer, t_sum, v_x, yaw_rate, omega_m_left, omega_m_right, slip_c1, slip_c2, a_x, wheel_left,
@@ -195,8 +227,8 @@ def control_step(
     mode1, mode2a = closedform.feasible_delta_tw(p_alloc, t_sum, d_req, omega_m_left, omega_m_right)
     s[REACH] = mode2a
     return (
-        a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], n1, n2, lock1, lock2, r_ref, r_lin, error, d_req,
-        tc[12], tc[13], tc[14], tc[15], lim_l, lim_r, mode1, mode2a,
+        mode, a[0], a[1], a[2], a[3], n1, n2, lock1, lock2, t_sum, d_req,
+        r_ref, r_lin, error, a[5], mode1, mode2a, a[4], a[6] or a[7], 0.0,
     )  # fmt: skip
 
 
@@ -206,10 +238,10 @@ class ControlStep:
     def __init__(self, p: AllocatorConfig, start_ns: int, clock: Callable[[], float] | None = None) -> None:
         self.allocator = Allocator(p.axle, p.allocation)
         self.stick_guard = StickGuard(p.axle, p.stick_guard)
-        self.mode = Mode.MODE_1
-        self.clutch = Clutch.NONE
+        self.mode = _MODE_1_CODE  # the codes in force (ModeState's)
+        self.clutch = int(Clutch.NONE)
         self.mode_ns = start_ns  # a ModeState is due within mode_timeout of the start
-        self.modes: deque[tuple[int, Mode, Clutch]] = deque()  # received, not yet in force
+        self.modes: deque[tuple[int, int, int]] = deque()  # received, not yet in force
         self.last_ns: int | None = None
         self.state = state = np.zeros(N_STATE, dtype=np.float64)
         wheel = traction.WheelSlip()
@@ -224,61 +256,36 @@ class ControlStep:
         self._yaw_speed = p.yaw_control.min_speed
         self._clock = clock
         # compile (or load from numba's cache) now, not within the first 1 kHz step
-        control_step(*self._params, state.copy(), 0, 0, 0.0, 0.0, 0.0, math.inf, AT_REST)
+        control_step(*self._params, state.copy(), _SAFE_CODE, 0, 0.0, 0.0, 0.0, math.inf, AT_REST)
 
     def mode_received(self, stamp_ns: int, mode: Mode, clutch: Clutch) -> None:
         """A ModeState stamped ``stamp_ns``: in force from the first step after it."""
-        self.modes.append((stamp_ns, mode, clutch))
+        self.modes.append((stamp_ns, int(mode), int(clutch)))
 
-    def step(
-        self,
-        now_ns: int,
-        *,
-        steer: float,
-        t_sum: float,
-        v_x: float,
-        yaw_rate: float,
-        omega_m_left: float,
-        omega_m_right: float,
-        slip_c1: float,
-        slip_c2: float,
-        a_x: float,
-        wheel_left: float,
-        wheel_right: float,
-        shaft_left: float,
-        shaft_right: float,
-        normal_force_c1: float = math.nan,
-        normal_force_c2: float = math.nan,
-        locked_c1: bool = False,
-        locked_c2: bool = False,
-    ) -> StepResult:
-        """The control step stamped ``now_ns``.
+    def step(self, now_ns: int, inputs: Inputs) -> Outputs:
+        """The control step stamped ``now_ns``: :data:`Outputs` (``StepResult._make`` names them).
 
-        Inputs (REP 103 signs, SI units): road-wheel angle δ_f (rad), the driver's T_Σ* (N·m),
-        v_x (m/s), the measured yaw rate (rad/s), the motor speeds (rad/s), the clutch slips
-        Δω_c1, Δω_c2 (eq. 47, rad/s), a_x (m/s²), the rear wheel speeds ω_wL, ω_wR (rad/s),
-        half-shaft torques T_sL, T_sR (eq. 43, N·m) and the clutches' measured normal forces F_N
-        (N; NaN: not measured) and lock states.
+        ``inputs`` (:data:`Inputs`; REP 103 signs, SI units): road-wheel angle δ_f (rad), the
+        driver's T_Σ* (N·m), v_x (m/s), the measured yaw rate (rad/s), the motor speeds (rad/s), the
+        clutch slips Δω_c1, Δω_c2 (eq. 47, rad/s), a_x (m/s²), the rear wheel speeds ω_wL, ω_wR
+        (rad/s), half-shaft torques T_sL, T_sR (eq. 43, N·m) and the clutches' measured normal
+        forces F_N (N; NaN: not measured) and lock states.
         """
         modes = self.modes
         while modes and modes[0][0] < now_ns:
             self.mode_ns, self.mode, self.clutch = modes.popleft()
         dt = 0.0 if self.last_ns is None else (now_ns - self.last_ns) * NS
         self.last_ns = now_ns
-        mode = self.mode if now_ns - self.mode_ns <= self._timeout_ns else _SAFE
+        mode = self.mode if now_ns - self.mode_ns <= self._timeout_ns else _SAFE_CODE
         clutch = self.clutch
         cap = math.inf
-        if mode == _SLIP:
-            cap = self.stick_guard.torque_limit(slip_c1 if clutch == _C1 else slip_c2, v_x)
+        if mode == _SLIP_CODE:
+            cap = self.stick_guard.torque_limit(inputs[_SLIP_C1 if clutch == _C1_CODE else _SLIP_C2], inputs[_V_X])
         clock = self._clock
         start = clock() if clock is not None else 0.0
         out = control_step(
-            *self._params, self.state, int(mode), int(clutch), dt, self._ramp * dt, self._yaw_speed, cap,
-            (steer, t_sum, v_x, yaw_rate, omega_m_left, omega_m_right, slip_c1, slip_c2, a_x, wheel_left,
-             wheel_right, shaft_left, shaft_right, normal_force_c1, normal_force_c2, locked_c1, locked_c2),
+            *self._params, self.state, mode, clutch, dt, self._ramp * dt, self._yaw_speed, cap, inputs
         )  # fmt: skip
-        solve = clock() - start if clock is not None else 0.0
-        return StepResult(
-            mode, Allocation._make(out[:8]), ClutchCommand._make(out[8:12]), TvOutput._make(out[12:16]),
-            TractionOutput._make(out[16:22]), out[22], out[23], solve,
-        )  # fmt: skip
+        if clock is not None:
+            out = (*out[:_SOLVE_TIME], clock() - start)  # type: ignore[assignment]
+        return out

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 from typing import Any
 
 import pytest
@@ -14,7 +15,7 @@ from eaxle_model.modes import Clutch, Mode
 from eaxle_params import paramfile
 from eaxle_params.schema import build
 from eaxle_tv.allocator_node import AllocatorNode
-from eaxle_tv.step import AllocatorConfig, ControlStep
+from eaxle_tv.step import AllocatorConfig, ControlStep, Inputs, StepResult
 
 MS = 1_000_000
 VALUES = paramfile.for_node("allocator", AllocatorNode.DEFAULTS)
@@ -24,15 +25,22 @@ DRIVING: dict[str, Any] = {
            "steer": 0.0, "t_sum": 300.0, "v_x": 10.0, "yaw_rate": 0.0, "omega_m_left": 500.0, "omega_m_right": 500.0,
            "slip_c1": OMEGA_D - OMEGA_O, "slip_c2": OMEGA_D - OMEGA_O,
            "a_x": 0.0, "wheel_left": 10.0 / 0.225, "wheel_right": 10.0 / 0.225, "shaft_left": 150.0,
-           "shaft_right": 150.0}  # fmt: skip
+           "shaft_right": 150.0, "normal_force_c1": math.nan, "normal_force_c2": math.nan, "locked_c1": False,
+           "locked_c2": False}  # fmt: skip
+
+
+def step(core: ControlStep, now_ns: int, **changed: Any) -> StepResult:
+    """``core``'s step at ``now_ns`` with the DRIVING inputs (``changed`` replaced by name), its outputs named."""
+    inputs: Inputs = tuple({**DRIVING, **changed}.values())
+    return StepResult._make(core.step(now_ns, inputs))
 
 
 def test_a_mode_applies_from_the_first_step_after_its_stamp() -> None:
     core = ControlStep(P, start_ns=0)
     core.mode_received(2 * MS, Mode.MODE_2A, Clutch.C1)
-    assert core.step(1 * MS, **DRIVING).mode == Mode.MODE_1  # the initial mode
-    assert core.step(2 * MS, **DRIVING).mode == Mode.MODE_1  # stamped at this step: not yet in force
-    assert core.step(3 * MS, **DRIVING).mode == Mode.MODE_2A
+    assert step(core, 1 * MS).mode == Mode.MODE_1  # the initial mode
+    assert step(core, 2 * MS).mode == Mode.MODE_1  # stamped at this step: not yet in force
+    assert step(core, 3 * MS).mode == Mode.MODE_2A
 
 
 @given(st.lists(st.sampled_from([Mode.MODE_1, Mode.MODE_2A, Mode.MODE_2B]), min_size=1, max_size=8))
@@ -42,8 +50,8 @@ def test_modes_received_early_or_late_within_their_step_give_the_same_commands(m
     out_early, out_late = [], []
     for k, mode in enumerate(modes, start=1):
         early.mode_received(k * MS, mode, Clutch.C1)
-        out_early.append(early.step(k * MS, **DRIVING))
-        out_late.append(late.step(k * MS, **DRIVING))
+        out_early.append(step(early, k * MS))
+        out_late.append(step(late, k * MS))
         late.mode_received(k * MS, mode, Clutch.C1)
     assert out_early == out_late
 
@@ -51,10 +59,10 @@ def test_modes_received_early_or_late_within_their_step_give_the_same_commands(m
 def test_no_mode_within_the_timeout_is_safe() -> None:
     core = ControlStep(P, start_ns=0)
     timeout = round(P.mode_timeout * 1e9)
-    assert core.step(timeout, **DRIVING).mode == Mode.MODE_1
-    assert core.step(timeout + MS, **DRIVING).mode == Mode.SAFE
+    assert step(core, timeout).mode == Mode.MODE_1
+    assert step(core, timeout + MS).mode == Mode.SAFE
     core.mode_received(timeout + MS, Mode.MODE_1, Clutch.NONE)
-    assert core.step(timeout + 2 * MS, **DRIVING).mode == Mode.MODE_1  # a fresh ModeState restores it
+    assert step(core, timeout + 2 * MS).mode == Mode.MODE_1  # a fresh ModeState restores it
 
 
 def test_safe_opens_the_clutches_and_ramps_the_torque_to_zero() -> None:
@@ -62,26 +70,26 @@ def test_safe_opens_the_clutches_and_ramps_the_torque_to_zero() -> None:
     core.mode_received(0, Mode.MODE_2A, Clutch.C1)
     steps = itertools.count(1)
     for _ in range(50):
-        before = core.step(next(steps) * MS, **DRIVING)
+        before = step(core, next(steps) * MS)
     core.mode_received(50 * MS, Mode.SAFE, Clutch.NONE)
     ramp = P.safe_torque_ramp * 1e-3  # N·m per 1 ms step
-    previous = before.allocation.t_m_left
+    previous = before.motor_torque_left
     while previous > 0.0:
-        r = core.step(next(steps) * MS, **DRIVING)
+        r = step(core, next(steps) * MS)
         assert r.mode == Mode.SAFE
-        assert r.allocation.t_m_left == pytest.approx(max(previous - ramp, 0.0), abs=1e-9)
-        assert (r.clutch.normal_force_c1, r.clutch.lock_c1, r.allocation.t_c1) == (0.0, False, 0.0)
-        previous = r.allocation.t_m_left
-    assert r.allocation.t_m_right == 0.0
+        assert r.motor_torque_left == pytest.approx(max(previous - ramp, 0.0), abs=1e-9)
+        assert (r.clutch_normal_force_c1, r.clutch_lock_c1, r.clutch_torque_c1) == (0.0, False, 0.0)
+        previous = r.motor_torque_left
+    assert r.motor_torque_right == 0.0
 
 
 def test_only_a_given_clock_reaches_the_result() -> None:
     ticks = itertools.count()
     timed = ControlStep(P, 0, clock=lambda: float(next(ticks)))
     plain, again = ControlStep(P, 0), ControlStep(P, 0)
-    r = timed.step(MS, **DRIVING)
+    r = step(timed, MS)
     assert r.solve_time == 1.0  # one tick of the given clock around the compiled step
-    a, b = plain.step(MS, **DRIVING), again.step(MS, **DRIVING)
+    a, b = step(plain, MS), step(again, MS)
     assert a == b and a.solve_time == 0.0
     assert r._replace(solve_time=0.0) == a  # the clock changes nothing else
 
@@ -91,9 +99,9 @@ def test_mode_2b_allocates_with_the_plates_torque_until_the_clutch_locks() -> No
     engaging, locked = ControlStep(P, 0), ControlStep(P, 0)
     for core in (engaging, locked):
         core.mode_received(0, Mode.MODE_2B, Clutch.C1)
-    a = engaging.step(MS, **DRIVING, normal_force_c1=3000.0, locked_c1=False).allocation
-    b = locked.step(MS, **DRIVING, normal_force_c1=3000.0, locked_c1=True).allocation
+    a = step(engaging, MS, normal_force_c1=3000.0, locked_c1=False)
+    b = step(locked, MS, normal_force_c1=3000.0, locked_c1=True)
     want = engaging.allocator.engaging_torque(3000.0, DRIVING["slip_c1"])
-    assert want != 0.0 and a.t_c1 == pytest.approx(want)
+    assert want != 0.0 and a.clutch_torque_c1 == pytest.approx(want)
     r = P.axle.ratios
-    assert b.t_c1 == pytest.approx(-r.i_w * b.t_m_right / r.k2)  # the lock's c = −v/k_2 (eq. 34)
+    assert b.clutch_torque_c1 == pytest.approx(-r.i_w * b.motor_torque_right / r.k2)  # the lock's c = −v/k_2 (eq. 34)
