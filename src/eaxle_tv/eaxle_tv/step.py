@@ -80,6 +80,15 @@ _SLIP_CODE, _LOCK_CODE, _C1_CODE = int(Mode.MODE_2A), int(Mode.MODE_2B), int(Clu
 #: :class:`~eaxle_tv.clutchcmd.LeadState` fields, the last :class:`~eaxle_tv.allocation.Allocation`
 #: and Mode 2A's feasible |ΔT_w| toward the last request (eq. 30).
 TV, WHEEL_L, WHEEL_R, LEAD, LAST, REACH, N_STATE = 0, 4, 10, 16, 18, 26, 27
+#: The parameter vector of the compiled step: the vectors of :mod:`eaxle_tv.closedform`,
+#: :mod:`eaxle_tv.yawcontrol`, :mod:`eaxle_tv.traction` and :mod:`eaxle_tv.clutchcmd` end to end
+#: (each function is handed its own slice), then the SAFE torque ramp (N·m/s).
+ALLOC, YAW = 0, closedform.N_PARAMS
+TRACTION = YAW + yawcontrol.N_PARAMS
+CLUTCH_CMD = TRACTION + traction.N_PARAMS
+RAMP = CLUTCH_CMD + clutchcmd.N_PARAMS
+N_PARAMS = RAMP + 1
+
 
 @schema
 class AllocatorConfig:
@@ -155,27 +164,23 @@ Outputs = tuple[
 
 @_compiled
 def control_step(
-    p_alloc: NDArray[np.float64],
-    p_yaw: NDArray[np.float64],
-    p_tc: NDArray[np.float64],
-    p_cc: NDArray[np.float64],
+    p: NDArray[np.float64],
     s: NDArray[np.float64],
     mode: int,
     clutch: int,
     dt: float,
-    ramp: float,
-    yaw_speed: float,
     clutch_limit: float,
     inputs: Inputs,
 ) -> Outputs:
     """Yaw control, traction control, allocation and clutch command in ``mode`` (module docstring).
 
-    ``s`` is the state (:data:`N_STATE` values, updated in place); ``ramp`` the SAFE ramp per step,
-    N·m; ``yaw_speed`` the speed above which the yaw controller acts; ``clutch_limit`` the stick-slip
-    guard's bound on a slipping clutch's |T_c| (in Mode 2B, once locked, the lock's holding capacity at
-    the measured normal force takes its place); ``inputs`` :data:`Inputs`. Returns :data:`Outputs`
-    (``solve_time`` 0).
+    ``p`` is the parameter vector (:data:`N_PARAMS` values), ``s`` the state (:data:`N_STATE`
+    values, updated in place); ``clutch_limit`` the stick-slip guard's bound on a slipping clutch's
+    |T_c| (in Mode 2B, once locked, the lock's holding capacity at the measured normal force takes
+    its place); ``inputs`` :data:`Inputs`. Returns :data:`Outputs` (``solve_time`` 0).
     """
+    p_alloc, p_yaw = p[ALLOC:YAW], p[YAW:TRACTION]
+    p_tc, p_cc = p[TRACTION:CLUTCH_CMD], p[CLUTCH_CMD:RAMP]
     (
         steer, t_sum, v_x, yaw_rate, omega_m_left, omega_m_right, slip_c1, slip_c2, a_x, wheel_left,
         wheel_right, shaft_left, shaft_right, normal_force_c1, normal_force_c2, locked_c1, locked_c2,
@@ -198,13 +203,13 @@ def control_step(
     s[WHEEL_R], s[WHEEL_R + 1], s[WHEEL_R + 2], s[WHEEL_R + 3], s[WHEEL_R + 4], s[WHEEL_R + 5] = tc[6:12]
     lim_l, lim_r = tc[16], tc[17]
     if mode == _SAFE_CODE:
-        a = closedform.ramp_to_zero(p_alloc, s[LAST], s[LAST + 1], ramp, t_sum, 0.0)
+        a = closedform.ramp_to_zero(p_alloc, s[LAST], s[LAST + 1], p[RAMP] * dt, t_sum, 0.0)
     else:
         slip = slip_c1 if clutch == _C1_CODE else slip_c2
         # Where the yaw controller acts, traction control takes drive torque away and leaves ΔT_w to
         # it; at a launch (below its speed) the allocation may move a capped wheel's share onto the
         # gripping one (select-high), and in 2B only the gripping wheel's bound applies anyway.
-        launch = mode == _LOCK_CODE or abs(v_x) < yaw_speed
+        launch = mode == _LOCK_CODE or abs(v_x) < p_yaw[yawcontrol.MIN_SPEED]
         drive_max = traction.drive_limit(lim_l, lim_r, d_req)
         drive_t = t_sum if launch else min(t_sum, drive_max)
         engaging = math.nan  # 2B before the plates stick: their own torque (eq. 46)
@@ -247,16 +252,15 @@ class ControlStep:
         wheel = traction.WheelSlip()
         state[WHEEL_L : WHEEL_L + 6] = state[WHEEL_R : WHEEL_R + 6] = tuple(wheel)
         state[LAST : LAST + 8] = self.allocator.allocate(0.0, 0.0, Mode.SAFE, Clutch.NONE, 0.0, 0.0)
-        self._params = (
+        self.params = np.concatenate((
             self.allocator.p, yawcontrol.parameters(p.vehicle, p.reference, p.yaw_control),
             traction.parameters(p.vehicle, p.traction), clutchcmd.parameters(p.axle.clutch, p.clutch_command),
-        )  # fmt: skip
+            (p.safe_torque_ramp,),
+        ))  # fmt: skip
         self._timeout_ns = round(p.mode_timeout / NS)
-        self._ramp = p.safe_torque_ramp
-        self._yaw_speed = p.yaw_control.min_speed
         self._clock = clock
         # compile (or load from numba's cache) now, not within the first 1 kHz step
-        control_step(*self._params, state.copy(), _SAFE_CODE, 0, 0.0, 0.0, 0.0, math.inf, AT_REST)
+        control_step(self.params, state.copy(), _SAFE_CODE, 0, 0.0, math.inf, AT_REST)
 
     def mode_received(self, stamp_ns: int, mode: Mode, clutch: Clutch) -> None:
         """A ModeState stamped ``stamp_ns``: in force from the first step after it."""
@@ -283,9 +287,7 @@ class ControlStep:
             cap = self.stick_guard.torque_limit(inputs[_SLIP_C1 if clutch == _C1_CODE else _SLIP_C2], inputs[_V_X])
         clock = self._clock
         start = clock() if clock is not None else 0.0
-        out = control_step(
-            *self._params, self.state, mode, clutch, dt, self._ramp * dt, self._yaw_speed, cap, inputs
-        )  # fmt: skip
+        out = control_step(self.params, self.state, mode, clutch, dt, cap, inputs)
         if clock is not None:
             out = (*out[:_SOLVE_TIME], clock() - start)  # type: ignore[assignment]
         return out
