@@ -42,7 +42,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Callable
-from typing import NamedTuple
+from typing import Any, NamedTuple, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -61,6 +61,7 @@ from eaxle_tv.vehicle import VehicleModel
 from eaxle_tv.yawcontrol import ReferenceParams, YawControlParams
 
 NS = 1e-9
+R = TypeVar("R")
 
 #: The modules whose functions the compiled step calls (their own stamps cover what they compile in).
 COMPILED_IN = tuple({
@@ -237,6 +238,18 @@ def control_step(
     )  # fmt: skip
 
 
+def machine_code(dispatcher: Callable[..., R], example: tuple[Any, ...]) -> Callable[..., R]:
+    """``dispatcher``'s compiled code for the argument types of ``example`` (compiled or loaded now).
+
+    Called directly it skips numba's per-call type dispatch (a third of :func:`control_step`'s call
+    overhead); it converts each argument to its type in the signature as the dispatcher's own entry
+    does, so the caller must pass the types ``example`` has (float64 vectors for the arrays).
+    """
+    dispatcher(*example)
+    jit: Any = dispatcher
+    return jit.get_overload(tuple(jit.typeof_pyval(value) for value in example))  # type: ignore[no-any-return]
+
+
 class ControlStep:
     """The allocator's state from step to step (module docstring)."""
 
@@ -259,8 +272,8 @@ class ControlStep:
         ))  # fmt: skip
         self._timeout_ns = round(p.mode_timeout / NS)
         self._clock = clock
-        # compile (or load from numba's cache) now, not within the first 1 kHz step
-        control_step(self.params, state.copy(), _SAFE_CODE, 0, 0.0, math.inf, AT_REST)
+        # compiled (or loaded from numba's cache) now, not within the first 1 kHz step
+        self._compiled = machine_code(control_step, (self.params, state.copy(), _SAFE_CODE, 0, 0.0, math.inf, AT_REST))
 
     def mode_received(self, stamp_ns: int, mode: Mode, clutch: Clutch) -> None:
         """A ModeState stamped ``stamp_ns``: in force from the first step after it."""
@@ -287,7 +300,7 @@ class ControlStep:
             cap = self.stick_guard.torque_limit(inputs[_SLIP_C1 if clutch == _C1_CODE else _SLIP_C2], inputs[_V_X])
         clock = self._clock
         start = clock() if clock is not None else 0.0
-        out = control_step(self.params, self.state, mode, clutch, dt, cap, inputs)
+        out = self._compiled(self.params, self.state, mode, clutch, dt, cap, inputs)
         if clock is not None:
             out = (*out[:_SOLVE_TIME], clock() - start)  # type: ignore[assignment]
         return out
