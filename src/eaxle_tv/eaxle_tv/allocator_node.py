@@ -48,8 +48,11 @@ class AllocatorNode:
         self.control = ControlStep(p, host.now_ns(), time.perf_counter if p.report_solve_time else None)
         self.pub_cmd = AXLE_CMD.advertise(host)
         self.pub_status = TV_STATUS.advertise(host)
+        # what the per-step path calls, bound once
+        self._step, self._header = self.control.step, host.types.header
         self._command = host.types.stamped(AxleCommand, COMMAND_FIELDS)
         self._status = host.types.stamped(TvStatus, STATUS_FIELDS)
+        self._publish_command, self._publish_status = self.pub_cmd.publish, self.pub_status.publish
         MODE.subscribe(host, self.on_mode)
         ExactTime(host, AXLE_STATE, (VEHICLE_STATE, DRIVER_INPUT), self.on_step)
 
@@ -62,15 +65,15 @@ class AllocatorNode:
         now = stamp_ns(axle)
         v = _NO_VEHICLE if vehicle is None else vehicle
         d = _NO_DRIVER if driver is None else driver
-        out = self.control.step(now, (
+        out = self._step(now, (
             d.steer_angle, d.torque_request, v.vx, v.yaw_rate, axle.motor_speed_left, axle.motor_speed_right,
             axle.clutch_slip_speed_c1, axle.clutch_slip_speed_c2, v.ax, axle.wheel_speed_left,
             axle.wheel_speed_right, axle.shaft_torque_left, axle.shaft_torque_right, axle.clutch_normal_force_c1,
             axle.clutch_normal_force_c2, axle.clutch_locked_c1, axle.clutch_locked_c2,
         ))  # fmt: skip
-        header = self.host.types.header(now)
-        self.pub_cmd.publish(self._command(header, out[:_COMMAND_END]))
-        self.pub_status.publish(self._status(header, out[STATUS_START:]))
+        header = self._header(now)
+        self._publish_command(self._command(header, out[:_COMMAND_END]))
+        self._publish_status(self._status(header, out[STATUS_START:]))
 
     def close(self) -> None:
         """Nothing to release."""
