@@ -4,21 +4,32 @@ Each call allocates a request drawn from a fixed pseudo-random set (T_Σ* up to 
 ΔT_w* of either sign, motor speeds across the whole envelope) at the shipped Table 3 axle. Also
 timed: the TV controller step, the traction-control step, the TvStatus boundaries (eqs. 23, 30)
 and the whole per-AxleState domain work of the allocator node (controller + traction control +
-allocation + boundaries + clutch command).
+allocation + boundaries + clutch command), and the node itself in an embedded graph: one
+``AllocatorNode.on_step`` (the compiled control step, the messages built and published; a
+ModeState every tenth step, as the supervisor's 100 Hz) and the same with its exact-time
+synchronizer (the step's three input messages published into the graph and delivered, each a new
+stamp), on a Scenario II-like operating point in Mode 2A.
 Printed as ``figure <name> <value> <unit>`` lines (``make bench``). Goal: allocator p99 < 50 µs.
 """
 
 from __future__ import annotations
 
+import itertools
 import random
 import statistics
 import time
 from collections.abc import Callable
+from pathlib import Path
+from typing import ClassVar
 
 from eaxle_model.kinematics import unit_speeds
 from eaxle_model.modes import Clutch, Mode
 from eaxle_params import paramfile
 from eaxle_params.schema import build
+from eaxle_runtime.graph import Graph
+from eaxle_runtime.host import Host
+from eaxle_runtime.interface import AXLE_STATE, DRIVER_INPUT, MODE, VEHICLE_STATE
+from eaxle_runtime.messages import AxleState, DriverInput, Header, ModeState, Time, VehicleState
 from eaxle_tv.allocation import Allocator
 from eaxle_tv.allocator_node import AllocatorNode
 from eaxle_tv.clutchcmd import ClutchCommander, LeadState
@@ -28,6 +39,8 @@ from eaxle_tv.yawcontrol import TvState, YawController
 
 CALLS = 50_000
 WARMUP = 2_000
+#: One drawn request: T_Σ*, ΔT_w*, the clutch, ω_mL, ω_mR, its slip, Δω_c1, Δω_c2.
+Case = tuple[float, float, Clutch, float, float, float, float, float]
 
 
 def percentiles(samples_ns: list[int]) -> tuple[float, float]:
@@ -58,7 +71,7 @@ def main() -> None:
     commander = ClutchCommander(p.axle.clutch, p.clutch_command)
     rng = random.Random(5)
     t_0 = p.axle.t0
-    cases = []
+    cases: list[Case] = []
     for _ in range(1024):
         w_l = rng.uniform(0.0, p.axle.motor.speed_max)
         w_r = w_l * rng.uniform(0.8, 1.25)
@@ -122,6 +135,78 @@ def main() -> None:
     p50, p99 = percentiles(timed(node_step, CALLS))
     print(f"figure allocator_node_domain_p50_us {p50:.2f} us")
     print(f"figure allocator_node_domain_p99_us {p99:.2f} us")
+
+
+    node_figures(cases)
+
+
+class Inputs:
+    """The allocator's input publishers (the plant's and the supervisor's topics)."""
+
+    NAME: ClassVar[str] = "inputs"
+    DEFAULTS: ClassVar[tuple[Path, ...]] = ()
+
+    def __init__(self, host: Host) -> None:
+        self.mode, self.vehicle = MODE.advertise(host), VEHICLE_STATE.advertise(host)
+        self.driver, self.axle = DRIVER_INPUT.advertise(host), AXLE_STATE.advertise(host)
+
+    def close(self) -> None:
+        """Nothing held."""
+
+
+def stamped(t_ns: int) -> Header:
+    return Header(stamp=Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000))
+
+
+def node_figures(cases: list[Case]) -> None:
+    """µs per step of the allocator node: ``on_step`` alone, and with its synchronizer through the graph."""
+    n = WARMUP + CALLS
+    mode = [ModeState(header=stamped(k * 10_000_000), mode=int(Mode.MODE_2A), active_clutch=int(Clutch.C1))
+            for k in range(n // 10 + 1)]  # fmt: skip
+
+    def inputs(k: int) -> tuple[AxleState, VehicleState, DriverInput]:
+        t_sum, _, _, w_l, w_r, _, slip1, slip2 = cases[k & 1023]
+        header = stamped((k + 1) * 1_000_000)
+        v_x = 22.2
+        axle = AxleState(
+            header=header, motor_speed_left=w_l, motor_speed_right=w_r, clutch_slip_speed_c1=slip1,
+            clutch_slip_speed_c2=slip2, wheel_speed_left=v_x / 0.225, wheel_speed_right=v_x / 0.225 * 1.02,
+            shaft_torque_left=0.5 * t_sum, shaft_torque_right=0.5 * t_sum, clutch_normal_force_c1=3000.0,
+        )  # fmt: skip
+        vehicle = VehicleState(header=header, vx=v_x, yaw_rate=0.6, ax=0.1)
+        return axle, vehicle, DriverInput(header=header, steer_angle=0.087, torque_request=t_sum)
+
+    steps = [inputs(k) for k in range(n)]
+    with Graph() as graph:
+        node = graph.add(AllocatorNode)
+        count = itertools.count()  # the warm-up's steps, then the timed ones: the stamps keep rising
+
+        def on_step(_: int) -> None:
+            i = next(count)
+            if i % 10 == 0:
+                node.on_mode(mode[i // 10])
+            node.on_step(*steps[i])
+
+        p50, p99 = percentiles(timed(on_step, CALLS))
+    print(f"figure allocator_node_on_step_p50_us {p50:.2f} us")
+    print(f"figure allocator_node_on_step_p99_us {p99:.2f} us")
+    with Graph() as graph:
+        plant = graph.add(Inputs)
+        graph.add(AllocatorNode)
+        count = itertools.count()
+
+        def synchronized(_: int) -> None:
+            i = next(count)
+            if i % 10 == 0:
+                plant.mode.publish(mode[i // 10])
+            axle, vehicle, driver = steps[i]
+            plant.vehicle.publish(vehicle)  # the plant's order: the AxleState last
+            plant.driver.publish(driver)
+            plant.axle.publish(axle)
+
+        p50, p99 = percentiles(timed(synchronized, CALLS))
+    print(f"figure allocator_node_synchronized_p50_us {p50:.2f} us")
+    print(f"figure allocator_node_synchronized_p99_us {p99:.2f} us")
 
 
 if __name__ == "__main__":
