@@ -11,8 +11,7 @@ what the embedded run computes. A VehicleState or DriverInput that never arrived
 message's defaults (zeros).
 
 Per step the node reads the three messages' fields into one positional tuple and builds both
-messages from slices of the step's output tuple with the host's ``stamped`` builders (no keyword
-call: ``eaxle_tv.step``'s layout).
+messages from the step's two value tuples with the host's ``stamped`` builders (no keyword call).
 
 ``ros2 run eaxle_tv allocator``
 """
@@ -29,11 +28,10 @@ from eaxle_runtime.host import Host, package_file
 from eaxle_runtime.interface import AXLE_CMD, AXLE_STATE, DRIVER_INPUT, MODE, TV_STATUS, VEHICLE_STATE
 from eaxle_runtime.messages import AxleCommand, AxleState, DriverInput, ModeState, TvStatus, VehicleState
 from eaxle_runtime.sync import ExactTime, stamp_ns
-from eaxle_tv.step import COMMAND_FIELDS, STATUS_FIELDS, STATUS_START, AllocatorConfig, ControlStep
+from eaxle_tv.step import COMMAND_FIELDS, STATUS_FIELDS, AllocatorConfig, ControlStep
 
 #: What a stream that never delivered reads as (every field its default: zero).
 _NO_VEHICLE, _NO_DRIVER = VehicleState(), DriverInput()
-_COMMAND_END = len(COMMAND_FIELDS)
 
 
 class AllocatorNode:
@@ -65,15 +63,15 @@ class AllocatorNode:
         now = stamp_ns(axle)
         v = _NO_VEHICLE if vehicle is None else vehicle
         d = _NO_DRIVER if driver is None else driver
-        out = self._step(now, (
+        command, status = self._step(now, (
             d.steer_angle, d.torque_request, v.vx, v.yaw_rate, axle.motor_speed_left, axle.motor_speed_right,
             axle.clutch_slip_speed_c1, axle.clutch_slip_speed_c2, v.ax, axle.wheel_speed_left,
             axle.wheel_speed_right, axle.shaft_torque_left, axle.shaft_torque_right, axle.clutch_normal_force_c1,
             axle.clutch_normal_force_c2, axle.clutch_locked_c1, axle.clutch_locked_c2,
         ))  # fmt: skip
         header = self._header(now)
-        self._publish_command(self._command(header, out[:_COMMAND_END]))
-        self._publish_status(self._status(header, out[STATUS_START:]))
+        self._publish_command(self._command(header, command))
+        self._publish_status(self._status(header, status))
 
     def close(self) -> None:
         """Nothing to release."""

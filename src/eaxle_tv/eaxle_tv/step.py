@@ -27,11 +27,11 @@ The numeric part (everything but the mode queue and the stick-slip guard's looku
 compiled call, :func:`control_step`, whose state is a float64 vector (:data:`N_STATE` values);
 it calls the compiled functions the modules above define, so the arithmetic is written once.
 
-A step takes its inputs as one positional tuple (:data:`Inputs`) and returns the compiled call's
-tuple as it is (:data:`Outputs`, laid out as :class:`StepResult`'s fields): the AxleCommand fields
-in message order (:data:`COMMAND_FIELDS`), then the rest of TvStatus's, so that both messages are
-built from two slices of it (:data:`STATUS_START`, :data:`STATUS_FIELDS`) with no keyword call and
-no intermediate object. ``StepResult._make(out)`` names the values for a reader (tests, tools).
+A step takes its inputs as one positional tuple (:data:`Inputs`) and returns what the compiled
+call returns: the values of the step's AxleCommand and of its TvStatus, each a tuple in its
+message's field order (:class:`CommandValues`, :class:`StatusValues`), so that the node builds
+both messages from them with no keyword call and no intermediate object. ``CommandValues._make``
+and ``StatusValues._make`` name the values for a reader (tests, tools).
 
 Only ``solve_time`` reads a clock, and only when given one (``clock``): the wall-clock time of the
 compiled call; without a clock the result of a step depends on its inputs alone.
@@ -108,13 +108,8 @@ class AllocatorConfig:
     report_solve_time: bool = spec("1", "publish the control step's wall-clock time (opt-in; false: 0, identical bags)")
 
 
-class StepResult(NamedTuple):
-    """What one step decided, named: the layout of :data:`Outputs` (``StepResult._make(out)``).
-
-    The first eleven fields are AxleCommand's in message order (:data:`COMMAND_FIELDS`); TvStatus
-    is ``t_sum_request`` onward (:data:`STATUS_START`), its T_Σ* named ``t_sum`` there
-    (:data:`STATUS_FIELDS`).
-    """
+class CommandValues(NamedTuple):
+    """What one step commands: AxleCommand's fields after the header, in message order."""
 
     mode: int  # the mode the step ran in, a ModeState MODE_* code
     motor_torque_left: float  # T_mL*, N·m
@@ -127,23 +122,25 @@ class StepResult(NamedTuple):
     clutch_lock_c2: bool
     t_sum_request: float  # T_Σ*, N·m
     delta_tw_request: float  # ΔT_w* of the yaw controller, N·m
+
+
+class StatusValues(NamedTuple):
+    """How the step got there: TvStatus's fields after the header, in message order."""
+
     yaw_rate_ref: float  # after lag and saturation, rad/s
     yaw_rate_ref_linear: float  # after lag, before saturation, rad/s
     yaw_rate_error: float  # yaw_rate_ref − measured, rad/s
+    delta_tw_request: float  # ΔT_w*, N·m
     delta_tw_allocated: float  # ΔT_w the commands realize (eq. 19), N·m
     delta_tw_max_mode1: float  # feasible |ΔT_w| toward the request at T_Σ* (eq. 23), N·m
     delta_tw_max_mode2a: float  # (eq. 30), N·m
+    t_sum: float  # T_Σ*, N·m
     t_sum_allocated: float  # T_Σ the commands realize (eq. 18), N·m
     saturated: bool  # the allocation could not meet (T_Σ*, ΔT_w*)
     solve_time: float  # s of wall clock for the compiled call (0 without a clock)
 
 
-#: AxleCommand's fields after the header, in message order: ``out[:len(COMMAND_FIELDS)]``.
-COMMAND_FIELDS = StepResult._fields[: StepResult._fields.index("delta_tw_request") + 1]
-#: Where TvStatus's values start in :data:`Outputs` (T_Σ*, shared with AxleCommand), and its fields from there.
-STATUS_START = StepResult._fields.index("t_sum_request")
-STATUS_FIELDS = ("t_sum", *StepResult._fields[STATUS_START + 1 :])
-_SOLVE_TIME = StepResult._fields.index("solve_time")
+COMMAND_FIELDS, STATUS_FIELDS = CommandValues._fields, StatusValues._fields
 
 #: One step's inputs, in this order: δ_f, T_Σ* (DriverInput); v_x, r (VehicleState); ω_mL, ω_mR,
 #: Δω_c1, Δω_c2 (AxleState); a_x (VehicleState); ω_wL, ω_wR, T_sL, T_sR, F_N1, F_N2, locked C1,
@@ -156,10 +153,10 @@ _V_X, _SLIP_C1, _SLIP_C2 = 2, 6, 7
 #: The inputs of a car at rest with open clutches (the warm-up call).
 AT_REST: Inputs = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False, False)
 
-#: One step's outputs, the :class:`StepResult` fields in order.
+#: One step's outputs: the :class:`CommandValues` and the :class:`StatusValues`, as plain tuples.
 Outputs = tuple[
-    int, float, float, float, float, float, float, bool, bool, float, float, float, float, float, float, float,
-    float, float, bool, float,
+    tuple[int, float, float, float, float, float, float, bool, bool, float, float],
+    tuple[float, float, float, float, float, float, float, float, float, bool, float],
 ]
 
 
@@ -233,8 +230,8 @@ def control_step(
     mode1, mode2a = closedform.feasible_delta_tw(p_alloc, t_sum, d_req, omega_m_left, omega_m_right)
     s[REACH] = mode2a
     return (
-        mode, a[0], a[1], a[2], a[3], n1, n2, lock1, lock2, t_sum, d_req,
-        r_ref, r_lin, error, a[5], mode1, mode2a, a[4], a[6] or a[7], 0.0,
+        (mode, a[0], a[1], a[2], a[3], n1, n2, lock1, lock2, t_sum, d_req),
+        (r_ref, r_lin, error, d_req, a[5], mode1, mode2a, t_sum, a[4], a[6] or a[7], 0.0),
     )  # fmt: skip
 
 
@@ -280,7 +277,7 @@ class ControlStep:
         self.modes.append((stamp_ns, int(mode), int(clutch)))
 
     def step(self, now_ns: int, inputs: Inputs) -> Outputs:
-        """The control step stamped ``now_ns``: :data:`Outputs` (``StepResult._make`` names them).
+        """The control step stamped ``now_ns``: its AxleCommand and TvStatus values (:data:`Outputs`).
 
         ``inputs`` (:data:`Inputs`; REP 103 signs, SI units): road-wheel angle δ_f (rad), the
         driver's T_Σ* (N·m), v_x (m/s), the measured yaw rate (rad/s), the motor speeds (rad/s), the
@@ -302,5 +299,6 @@ class ControlStep:
         start = clock() if clock is not None else 0.0
         out = self._compiled(self.params, self.state, mode, clutch, dt, cap, inputs)
         if clock is not None:
-            out = (*out[:_SOLVE_TIME], clock() - start)  # type: ignore[assignment]
+            command, status = out
+            out = command, (*status[:-1], clock() - start)
         return out

@@ -15,7 +15,7 @@ from eaxle_model.modes import Clutch, Mode
 from eaxle_params import paramfile
 from eaxle_params.schema import build
 from eaxle_tv.allocator_node import AllocatorNode
-from eaxle_tv.step import AllocatorConfig, ControlStep, Inputs, StepResult
+from eaxle_tv.step import AllocatorConfig, CommandValues, ControlStep, Inputs, StatusValues
 
 MS = 1_000_000
 VALUES = paramfile.for_node("allocator", AllocatorNode.DEFAULTS)
@@ -29,10 +29,16 @@ DRIVING: dict[str, Any] = {
            "locked_c2": False}  # fmt: skip
 
 
-def step(core: ControlStep, now_ns: int, **changed: Any) -> StepResult:
-    """``core``'s step at ``now_ns`` with the DRIVING inputs (``changed`` replaced by name), its outputs named."""
+def step(core: ControlStep, now_ns: int, **changed: Any) -> CommandValues:
+    """``core``'s step at ``now_ns`` with the DRIVING inputs (``changed`` replaced by name): its command, named."""
+    return stepped(core, now_ns, **changed)[0]
+
+
+def stepped(core: ControlStep, now_ns: int, **changed: Any) -> tuple[CommandValues, StatusValues]:
+    """``core``'s step at ``now_ns`` with the DRIVING inputs (``changed`` replaced by name), both outputs named."""
     inputs: Inputs = tuple({**DRIVING, **changed}.values())
-    return StepResult._make(core.step(now_ns, inputs))
+    command, status = core.step(now_ns, inputs)
+    return CommandValues._make(command), StatusValues._make(status)
 
 
 def test_a_mode_applies_from_the_first_step_after_its_stamp() -> None:
@@ -50,8 +56,8 @@ def test_modes_received_early_or_late_within_their_step_give_the_same_commands(m
     out_early, out_late = [], []
     for k, mode in enumerate(modes, start=1):
         early.mode_received(k * MS, mode, Clutch.C1)
-        out_early.append(step(early, k * MS))
-        out_late.append(step(late, k * MS))
+        out_early.append(stepped(early, k * MS))
+        out_late.append(stepped(late, k * MS))
         late.mode_received(k * MS, mode, Clutch.C1)
     assert out_early == out_late
 
@@ -87,11 +93,11 @@ def test_only_a_given_clock_reaches_the_result() -> None:
     ticks = itertools.count()
     timed = ControlStep(P, 0, clock=lambda: float(next(ticks)))
     plain, again = ControlStep(P, 0), ControlStep(P, 0)
-    r = step(timed, MS)
-    assert r.solve_time == 1.0  # one tick of the given clock around the compiled step
-    a, b = step(plain, MS), step(again, MS)
-    assert a == b and a.solve_time == 0.0
-    assert r._replace(solve_time=0.0) == a  # the clock changes nothing else
+    command, status = stepped(timed, MS)
+    assert status.solve_time == 1.0  # one tick of the given clock around the compiled step
+    a, b = stepped(plain, MS), stepped(again, MS)
+    assert a == b and a[1].solve_time == 0.0
+    assert (command, status._replace(solve_time=0.0)) == a  # the clock changes nothing else
 
 
 def test_mode_2b_allocates_with_the_plates_torque_until_the_clutch_locks() -> None:
