@@ -152,6 +152,7 @@ Inputs = tuple[
 _V_X, _SLIP_C1, _SLIP_C2 = 2, 6, 7
 #: The inputs of a car at rest with open clutches (the warm-up call).
 AT_REST: Inputs = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False, False)
+N_INPUTS = len(AT_REST)
 
 #: One step's outputs: the :class:`CommandValues` and the :class:`StatusValues`, as plain tuples.
 Outputs = tuple[
@@ -240,7 +241,9 @@ def machine_code(dispatcher: Callable[..., R], example: tuple[Any, ...]) -> Call
 
     Called directly it skips numba's per-call type dispatch (a third of :func:`control_step`'s call
     overhead); it converts each argument to its type in the signature as the dispatcher's own entry
-    does, so the caller must pass the types ``example`` has (float64 vectors for the arrays).
+    does (a value it cannot convert raises TypeError), so the caller must pass the types ``example``
+    has: float64 vectors for the arrays, and a tuple of the example's length for a tuple (a shorter
+    one, or a list, is read past its end).
     """
     dispatcher(*example)
     jit: Any = dispatcher
@@ -285,6 +288,8 @@ class ControlStep:
         (rad/s), half-shaft torques T_sL, T_sR (eq. 43, N·m) and the clutches' measured normal
         forces F_N (N; NaN: not measured) and lock states.
         """
+        if len(inputs) != N_INPUTS or not isinstance(inputs, tuple):  # what the machine code cannot check
+            raise TypeError(f"the inputs are a tuple of {N_INPUTS} values (Inputs), not {inputs!r}")
         modes = self.modes
         while modes and modes[0][0] < now_ns:
             self.mode_ns, self.mode, self.clutch = modes.popleft()

@@ -15,7 +15,7 @@ from eaxle_model.modes import Clutch, Mode
 from eaxle_params import paramfile
 from eaxle_params.schema import build
 from eaxle_tv.allocator_node import AllocatorNode
-from eaxle_tv.step import AllocatorConfig, CommandValues, ControlStep, Inputs, StatusValues
+from eaxle_tv.step import AT_REST, AllocatorConfig, CommandValues, ControlStep, Inputs, StatusValues
 
 MS = 1_000_000
 VALUES = paramfile.for_node("allocator", AllocatorNode.DEFAULTS)
@@ -111,3 +111,10 @@ def test_mode_2b_allocates_with_the_plates_torque_until_the_clutch_locks() -> No
     assert want != 0.0 and a.clutch_torque_c1 == pytest.approx(want)
     r = P.axle.ratios
     assert b.clutch_torque_c1 == pytest.approx(-r.i_w * b.motor_torque_right / r.k2)  # the lock's c = −v/k_2 (eq. 34)
+
+
+@pytest.mark.parametrize("inputs", [AT_REST[:-1], list(AT_REST), (*AT_REST, 0.0), (None, *AT_REST[1:])])
+def test_inputs_that_are_not_the_step_s_tuple_are_refused(inputs: Any) -> None:
+    """The compiled step's machine code is called without numba's type dispatch: what it cannot read raises."""
+    with pytest.raises((TypeError, ValueError)):
+        ControlStep(P, 0).step(MS, inputs)
