@@ -24,8 +24,10 @@
   than it holds, so it does not break away and stick again (stick-slip while engaging).
 
 The numeric part (everything but the mode queue and the stick-slip guard's lookup) is one
-compiled call, :func:`control_step`, whose state is a float64 vector (:data:`N_STATE` values);
-it calls the compiled functions the modules above define, so the arithmetic is written once.
+compiled call, :func:`control_step`, whose parameters and state are two float64 vectors
+(:data:`N_PARAMS`, :data:`N_STATE` values); it calls the compiled functions the modules above
+define, so the arithmetic is written once. :class:`ControlStep` calls its machine code directly
+(:func:`machine_code`: no per-call type dispatch).
 
 A step takes its inputs as one positional tuple (:data:`Inputs`) and returns what the compiled
 call returns: the values of the step's AxleCommand and of its TvStatus, each a tuple in its

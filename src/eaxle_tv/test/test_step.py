@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from typing import Any
@@ -14,6 +15,7 @@ from eaxle_model.kinematics import unit_speeds
 from eaxle_model.modes import Clutch, Mode
 from eaxle_params import paramfile
 from eaxle_params.schema import build
+from eaxle_runtime.messages import AxleCommand, TvStatus
 from eaxle_tv.allocator_node import AllocatorNode
 from eaxle_tv.step import AT_REST, AllocatorConfig, CommandValues, ControlStep, Inputs, StatusValues
 
@@ -118,3 +120,9 @@ def test_inputs_that_are_not_the_step_s_tuple_are_refused(inputs: Any) -> None:
     """The compiled step's machine code is called without numba's type dispatch: what it cannot read raises."""
     with pytest.raises((TypeError, ValueError)):
         ControlStep(P, 0).step(MS, inputs)
+
+
+def test_the_step_s_values_are_its_messages_fields_in_order() -> None:
+    """The node builds AxleCommand and TvStatus from the step's two tuples as they are."""
+    for values, message in ((CommandValues, AxleCommand), (StatusValues, TvStatus)):
+        assert values._fields == tuple(f.name for f in dataclasses.fields(message))[1:]  # after the header
