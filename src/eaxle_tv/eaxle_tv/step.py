@@ -27,7 +27,7 @@ The numeric part (everything but the mode queue and the stick-slip guard's looku
 compiled call, :func:`control_step`, whose parameters and state are two float64 vectors
 (:data:`N_PARAMS`, :data:`N_STATE` values); it calls the compiled functions the modules above
 define, so the arithmetic is written once. :class:`ControlStep` calls its machine code directly
-(:func:`machine_code`: no per-call type dispatch).
+(:func:`eaxle_plant.jitcache.machine_code`: no per-call type dispatch).
 
 A step takes its inputs as one positional tuple (:data:`Inputs`) and returns what the compiled
 call returns: the values of the step's AxleCommand and of its TvStatus, each a tuple in its
@@ -44,7 +44,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Callable
-from typing import Any, NamedTuple, TypeVar
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,7 +52,7 @@ from numpy.typing import NDArray
 from eaxle_model.axle import AxleParams
 from eaxle_model.modes import Clutch, Mode
 from eaxle_params.schema import schema, spec
-from eaxle_plant.jitcache import stamp, stamped_njit
+from eaxle_plant.jitcache import machine_code, stamp, stamped_njit
 from eaxle_tv import clip as clip_module
 from eaxle_tv import closedform, clutchcmd, traction, yawcontrol
 from eaxle_tv.allocation import Allocator, AllocatorParams
@@ -63,7 +63,6 @@ from eaxle_tv.vehicle import VehicleModel
 from eaxle_tv.yawcontrol import ReferenceParams, YawControlParams
 
 NS = 1e-9
-R = TypeVar("R")
 
 #: The modules whose functions the compiled step calls (their own stamps cover what they compile in).
 COMPILED_IN = tuple({
@@ -236,20 +235,6 @@ def control_step(
         (mode, a[0], a[1], a[2], a[3], n1, n2, lock1, lock2, t_sum, d_req),
         (r_ref, r_lin, error, d_req, a[5], mode1, mode2a, t_sum, a[4], a[6] or a[7], 0.0),
     )  # fmt: skip
-
-
-def machine_code(dispatcher: Callable[..., R], example: tuple[Any, ...]) -> Callable[..., R]:
-    """``dispatcher``'s compiled code for the argument types of ``example`` (compiled or loaded now).
-
-    Called directly it skips numba's per-call type dispatch (a third of :func:`control_step`'s call
-    overhead); it converts each argument to its type in the signature as the dispatcher's own entry
-    does (a value it cannot convert raises TypeError), so the caller must pass the types ``example``
-    has: float64 vectors for the arrays, and a tuple of the example's length for a tuple (a shorter
-    one, or a list, is read past its end).
-    """
-    dispatcher(*example)
-    jit: Any = dispatcher
-    return jit.get_overload(tuple(jit.typeof_pyval(value) for value in example))  # type: ignore[no-any-return]
 
 
 class ControlStep:
