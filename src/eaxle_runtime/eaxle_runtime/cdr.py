@@ -156,6 +156,10 @@ class _Access:
         return f"{self.owner(prefix)}.{attr}"
 
 
+#: The pack arguments of an empty string: its length with the NUL, no bytes.
+_EMPTY = '1, b""'
+
+
 def _argument(leaf: _Leaf, expr: str, i: int) -> str:
     """The pack argument(s) of one leaf read by ``expr`` (strings are encoded beforehand into ``s<i>``)."""
     if leaf.kind == "string":
@@ -210,10 +214,19 @@ def _flat(typename: str, leaves: list[_Leaf], head: Head | None) -> Serializer:
     names = [f"h{k}" for k in range(_field_count(head_fields))]
     access = _Access()
     args = [_argument(leaf, access.expr(leaf.path), i) for i, leaf in enumerate(leaves)]
-    access.lines.extend(f"    s{i} = {access.expr(leaves[i].path)}.encode()" for i in strings)
+    heads = "".join(n + ", " for n in names)
     lines = [f"def serialize(msg{''.join(', ' + n for n in names)}):", *access.lines]
     if strings:
-        # the cache key: the strings' encoded lengths (one string, the usual header frame_id: its length)
+        # every string empty (the usual header frame_id): the layout built once, no encoding
+        lines += [f"    t{i} = {access.expr(leaves[i].path)}" for i in strings]
+        env["pack0"], env["constant0"] = layout((0,) * len(strings))
+        empty = [_EMPTY if i in strings else arg for i, arg in enumerate(args)]
+        lines += [
+            "    if " + " and ".join(f't{i} == ""' for i in strings) + ":",
+            f"        return pack0(constant0, {heads}ENC, {', '.join(empty)})",
+        ]
+        # else the cache key: the strings' encoded lengths
+        lines += [f"    s{i} = t{i}.encode()" for i in strings]
         one = len(strings) == 1
         key = f"len(s{strings[0]})" if one else "(" + "".join(f"len(s{i}), " for i in strings) + ")"
         lines += [
@@ -225,8 +238,7 @@ def _flat(typename: str, leaves: list[_Leaf], head: Head | None) -> Serializer:
         ]
     else:
         env["pack"], env["constant"] = layout(())
-    packed = f"pack(constant, {''.join(n + ', ' for n in names)}ENC, {', '.join(args)})"
-    lines.append(f"    return {packed}")
+    lines.append(f"    return pack(constant, {heads}ENC, {', '.join(args)})")
     exec(compile("\n".join(lines) + "\n", f"<cdr {typename}>", "exec"), env)
     return env["serialize"]  # type: ignore[no-any-return]
 
