@@ -5,7 +5,7 @@ The graph of ``eaxle run``: plant ``sim``, ``supervisor``, ``allocator`` and the
 lines: the real-time factors (best of three runs each, interleaved), the graph thread's CPU per
 simulated millisecond (least of three) and what recording adds to it, and where the time of a
 simulated millisecond goes, node by node, unrecorded and recorded (the recorder's own work, its
-sinks, serialization, chunks and file, counted apart; the bridge's mirror stays the bridge's).
+serialization, chunks and file, counted apart; keeping the messages is the publish's, the bridge's mirror the bridge's).
 """
 
 from __future__ import annotations
@@ -51,8 +51,8 @@ def per_node(record: Path | None = None, seconds: float = 6.0, interval: float =
     """µs of CPU per simulated ms spent in each node's callbacks (timers and subscriptions), and the recorder's.
 
     Sampled, not wrapped: every ``interval`` s of the process's CPU time (``ITIMER_PROF``) the
-    sample goes to the recorder if its code is running (innermost on the Python stack: the sinks
-    run inside the publishing node's callback), else to the node whose callback is on the stack,
+    sample goes to the recorder if its code is running (innermost on the Python stack: its flush
+    runs inside the publishing node's callback), else to the node whose callback is on the stack,
     else to the graph (queue, timers, dispatch); the run's CPU time is shared out in proportion. A
     wrapper's clock reads would cost more than many small callbacks do, and wall time counts the
     other jobs on a loaded machine.

@@ -3,7 +3,7 @@
 * Dispatch: one node publishes a prebuilt AxleState (a header and 37 fields) ``BURST`` times per
   1 ms tick to one subscriber, with and without the recorder (serialization, chunks, file).
 * The closed loop's own message mix (one second of Scenario II, 80 km/h, 5°, Mode 2A): the
-  recorder's cost per simulated millisecond, its messages replayed through the recorder's sinks.
+  recorder's cost per simulated millisecond, its messages replayed through a graph with and without it.
 * SIGKILL: the recorded closed loop kills its own process group at several simulated times; the
   bag is recovered and the simulated time between the kill and its last AxleState is the loss.
 
@@ -104,23 +104,26 @@ def closed_loop_recording_us(tmp: Path) -> float:
     graph.on_topic(keep)
     with graph:
         result = graph.run()
-    best = float("inf")
+    best = {False: float("inf"), True: float("inf")}
     for i in range(5):
-        g = Graph()
-        rec = Recorder(tmp / f"replay{i}", g.types)
-        rec.attach(g)
-        for name, top in graph.topics.items():
-            g.topic(name, top.msg_type, top.qos)
-        sinks = {name: top.sink for name, top in g.topics.items()}
-        t0 = time.perf_counter()
-        for name, t_ns, msg in published:
-            sinks[name](t_ns, msg)  # type: ignore[misc]
-        rec._flush()  # the last chunk, as close() writes it
-        best = min(best, time.perf_counter() - t0)
-        for name, top in g.topics.items():
-            top.published = result.published[name]  # for the recorder's completeness check
-        g.close()
-    return best / (result.t_end * 1e3) * 1e6
+        for recorded in (False, True):  # the replay's own publishing, then with the recorder: the difference
+            g = Graph()
+            rec = Recorder(tmp / f"replay{i}", g.types) if recorded else None
+            if rec is not None:
+                rec.attach(g)
+            for name, top in graph.topics.items():
+                g.topic(name, top.msg_type, top.qos)
+            t0 = time.perf_counter()
+            for name, t_ns, msg in published:
+                g.now_ns = t_ns
+                g.publish(name, msg)
+            if rec is not None:
+                rec._flush()  # the last chunk, as close() writes it
+            best[recorded] = min(best[recorded], time.perf_counter() - t0)
+            for name, top in g.topics.items():
+                top.published = result.published[name]  # for the recorder's completeness check
+            g.close()
+    return (best[True] - best[False]) / (result.t_end * 1e3) * 1e6
 
 
 def killed_run(bag: Path, at: float) -> None:

@@ -95,8 +95,9 @@ class Log:
 class Topic:
     """One topic of the graph: its type, publishers, subscribers, offered QoS and publish count.
 
-    Its sinks (the recorder's writer, a live view) get every message published with the time,
-    before any subscriber, in the order they were added (:meth:`add_sink`). Its holders
+    Its sinks (a live view) get every message published with the time, before any subscriber, in
+    the order they were added (:meth:`add_sink`); its log (a recorder's, :meth:`Graph.keep_log`)
+    keeps each message and its time. Its holders
     (:meth:`Graph.hold`) are set to each message as it is published, without a callback.
     """
 
@@ -409,7 +410,7 @@ class Graph:
         self._publisher(top)(msg)
 
     def _publisher(self, top: Topic) -> Callable[[Any], None]:
-        """``publish(msg)`` on ``top``: count, sink, log, hold, latch, queue, and deliver unless a callback is running."""
+        """``publish(msg)`` on ``top``: count, sink, log, hold, latch, queue; deliver unless a callback runs."""
         append = self._queue.append
         callbacks, holders = top.callbacks, top.holders
 
