@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import NamedTuple
 
+from eaxle_can.expressions import function
+
 #: Frame names (the DBC's), by side and role.
 MOTOR_SETPOINTS = {"left": "MotorSetpointsLeft", "right": "MotorSetpointsRight"}
 CLUTCH_SETPOINTS = "ClutchSetpoints"
@@ -45,17 +47,52 @@ class ModeBroadcast(NamedTuple):
     forced: bool = False
 
 
+#: What each VCU frame's data signals carry, by signal in the order its ``*_values`` function gives
+#: them: a Python expression of that function's arguments. The one definition: ``*_values`` evaluate
+#: it (:func:`eaxle_can.expressions.function`), the bridge's send timer binds it to its AxleCommand and
+#: compiles it (:mod:`eaxle_can.sendplan`). A disabled inverter gets zero torque within zero limits.
+MOTOR_EXPRESSIONS = {
+    "InverterOn": "1.0",
+    "DcOn": "1.0",
+    "Enable": "1.0 if enabled else 0.0",
+    "ErrorReset": "0.0",
+    "TorqueCommand": "torque * (1.0 if enabled else 0.0)",
+    "TorqueLimitPositive": "torque_limit * (1.0 if enabled else 0.0)",
+    "TorqueLimitNegative": "-torque_limit * (1.0 if enabled else 0.0)",
+}
+#: The clutch actuator is always enabled: an open clutch is commanded (zero normal force, no lock).
+CLUTCH_EXPRESSIONS = {
+    "LockC1": "1.0 if lock_c1 else 0.0",
+    "LockC2": "1.0 if lock_c2 else 0.0",
+    "Enable": "1.0",
+    "ErrorReset": "0.0",
+    "NormalForceC1": "normal_force_c1",
+    "NormalForceC2": "normal_force_c2",
+}
+MODE_EXPRESSIONS = {
+    "Forced": "float(forced)",
+    "Mode": "float(mode)",
+    "ActiveClutch": "float(active_clutch)",
+    "ClutchState": "float(clutch_state)",
+    "Fault": "float(fault)",
+}
+#: The arguments of each ``*_values`` function, which its expressions read.
+MOTOR_INPUTS = ("torque", "torque_limit", "enabled")
+CLUTCH_INPUTS = ("lock_c1", "lock_c2", "normal_force_c1", "normal_force_c2")
+MODE_INPUTS = ModeBroadcast._fields
 #: The data signals of each VCU frame, in the order its ``*_values`` function gives them.
-MOTOR_SIGNALS = ("InverterOn", "DcOn", "Enable", "ErrorReset", "TorqueCommand", "TorqueLimitPositive",
-                 "TorqueLimitNegative")  # fmt: skip
-CLUTCH_SIGNALS = ("LockC1", "LockC2", "Enable", "ErrorReset", "NormalForceC1", "NormalForceC2")
-MODE_SIGNALS = ("Forced", "Mode", "ActiveClutch", "ClutchState", "Fault")
+MOTOR_SIGNALS = tuple(MOTOR_EXPRESSIONS)
+CLUTCH_SIGNALS = tuple(CLUTCH_EXPRESSIONS)
+MODE_SIGNALS = tuple(MODE_EXPRESSIONS)
+
+_motor = function(tuple(MOTOR_EXPRESSIONS.values()), MOTOR_INPUTS)
+_clutch = function(tuple(CLUTCH_EXPRESSIONS.values()), CLUTCH_INPUTS)
+_mode = function(tuple(MODE_EXPRESSIONS.values()), MODE_INPUTS)
 
 
 def motor_values(torque: float, torque_limit: float, enabled: bool) -> tuple[float, ...]:
     """Setpoints of one inverter (``MOTOR_SIGNALS``): power stage and DC bus on, torque within ±limit while enabled."""
-    on = 1.0 if enabled else 0.0
-    return (1.0, 1.0, on, 0.0, torque * on, torque_limit * on, -torque_limit * on)
+    return _motor(torque, torque_limit, enabled)
 
 
 def motor_signals(torque: float, torque_limit: float, enabled: bool) -> dict[str, float]:
@@ -65,7 +102,7 @@ def motor_signals(torque: float, torque_limit: float, enabled: bool) -> dict[str
 
 def clutch_values(lock_c1: bool, lock_c2: bool, normal_force_c1: float, normal_force_c2: float) -> tuple[float, ...]:
     """Setpoints of the clutch actuator (``CLUTCH_SIGNALS``): always enabled, an open clutch is commanded."""
-    return (1.0 if lock_c1 else 0.0, 1.0 if lock_c2 else 0.0, 1.0, 0.0, normal_force_c1, normal_force_c2)
+    return _clutch(lock_c1, lock_c2, normal_force_c1, normal_force_c2)
 
 
 def clutch_signals(sp: AxleSetpoint) -> dict[str, float]:
@@ -85,7 +122,7 @@ def setpoint_signals(sp: AxleSetpoint, torque_limit: float) -> dict[str, dict[st
 
 def mode_values(m: ModeBroadcast) -> tuple[float, ...]:
     """The signals of the mode broadcast (``MODE_SIGNALS``)."""
-    return (float(m.forced), float(m.mode), float(m.active_clutch), float(m.clutch_state), float(m.fault))
+    return _mode(*m)
 
 
 def mode_signals(m: ModeBroadcast) -> dict[str, float]:
