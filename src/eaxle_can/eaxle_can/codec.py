@@ -33,6 +33,7 @@ from typing import Any
 
 from eaxle_can.dbc import BusSpec, DbcError, FrameSpec, SignalSpec
 from eaxle_can.e2e import COUNTER_MASK, Profile2Protector, crc_tables, crc_word_table
+from eaxle_can.expressions import Binding
 
 #: cantools' range tolerance, in units of the signal's scale.
 RANGE_TOLERANCE = 1e-6
@@ -110,10 +111,10 @@ def _pieces(start: int, length: int, byte: int) -> tuple[int, int, int] | None:
     return None if lo >= hi else (lo - start, lo - 8 * byte, hi - lo)
 
 
-def _byte(fields: Sequence[tuple[str, int, int]], byte: int) -> str:
-    """Python source of byte ``byte`` from raw fields (expression, start bit, length)."""
+def _byte_parts(fields: Sequence[tuple[str, int, int]], byte: int) -> list[tuple[int, str]]:
+    """Python source of each field's bits in byte ``byte`` (raw fields: expression, start bit, length), by field."""
     parts = []
-    for raw, start, length in fields:
+    for k, (raw, start, length) in enumerate(fields):
         piece = _pieces(start, length, byte)
         if piece is None:
             continue
@@ -121,64 +122,124 @@ def _byte(fields: Sequence[tuple[str, int, int]], byte: int) -> str:
         x = raw if shift == 0 else f"({raw} >> {shift})"
         if shift + bits < length:  # the field goes on above this byte: keep only this byte's bits
             x = f"({x} & {(1 << bits) - 1})"
-        parts.append(x if pos == 0 else f"{x} << {pos}")
-    return " | ".join(parts) or "0"
+        parts.append((k, x if pos == 0 else f"{x} << {pos}"))
+    return parts
 
 
-def _clamps(signals: Sequence[SignalSpec]) -> str:
-    """Python source clamping each ``v<i>`` into its range (NaN: the value nearest zero), counted in ``changed``."""
-    return "".join(
-        f"        if not {s.minimum!r} <= v{i} <= {s.maximum!r}:\n"
-        f"            changed += 1\n"
-        f"            v{i} = {min(max(0.0, s.minimum), s.maximum)!r} if v{i} != v{i} else "
-        f"({s.minimum!r} if v{i} < {s.minimum!r} else {s.maximum!r})\n"
-        for i, s in enumerate(signals)
-    )
+def _byte(fields: Sequence[tuple[str, int, int]], byte: int) -> str:
+    """Python source of byte ``byte`` from raw fields (expression, start bit, length)."""
+    return " | ".join(x for _, x in _byte_parts(fields, byte)) or "0"
 
 
-def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
-    """Source of ``sender(values)`` and ``skip(values)`` and the globals they need.
+def _clamp(s: SignalSpec, v: str, count: str) -> list[str]:
+    """Python source clamping ``v`` into the signal's range (NaN: the value nearest zero), counted in ``count``."""
+    return [
+        f"if not {s.minimum!r} <= {v} <= {s.maximum!r}:",
+        f"    {count} += 1",
+        f"    {v} = {min(max(0.0, s.minimum), s.maximum)!r} if {v} != {v} else "
+        f"({s.minimum!r} if {v} < {s.minimum!r} else {s.maximum!r})",
+    ]
 
-    ``sender`` clamps and counts, rounds, packs and E2E-protects; ``skip`` does the bookkeeping of
-    a payload nobody takes: the same clamp and payload counts and counter step, no payload. Their
-    globals besides those returned: ``P``, the frame's :class:`~eaxle_can.e2e.Profile2Protector`,
-    and ``S``, its :class:`SendCounts`.
+
+def _within(s: SignalSpec, v: str) -> str:
+    """Python source of: ``v`` lies in the signal's range (False for NaN)."""
+    return f"{s.minimum!r} <= {v} <= {s.maximum!r}"
+
+
+def _run(lines: Sequence[str], **values: Any) -> dict[str, Any]:
+    """The locals after ``lines`` ran on ``values``: generated code evaluated now, on constants."""
+    namespace = dict(values)
+    exec("\n".join(lines), namespace)
+    return namespace
+
+
+def send_lines(spec: FrameSpec, values: Sequence[Binding], tag: str, payload: bool) -> tuple[list[str], dict[str, Any]]:
+    """One frame's send path as source lines for a generated function, and the globals they use.
+
+    ``values`` are the data signals' values in DBC order: a constant, or the source of an expression
+    evaluated where the lines run (a source that is the lines' own local ``x<tag>_<i>`` of signal i
+    is taken as already set there). The lines clamp every value into its DBC range (NaN to the
+    value nearest zero) and count it in ``S<tag>.clamped``, count the frame in ``S<tag>.sent``,
+    step the E2E counter of ``P<tag>`` and, with ``payload``, leave the protected payload in the
+    local ``d<tag>``: raw values from one ``struct`` round trip of doubles, a 16-bit signal that fills
+    two bytes one ``H`` field and one CRC look-up by its raw value, every other byte one look-up.
+    Without ``payload`` they only count and step the counter (what a payload nobody takes needs).
+    What depends on constants only — their clamping and count, raw values, bytes and CRC
+    contributions, for a frame of constants the whole payload per counter value — is worked out
+    here, by the same code run once. The caller provides the globals ``P<tag>`` (the frame's
+    :class:`~eaxle_can.e2e.Profile2Protector`, for a protected frame) and ``S<tag>`` (its
+    :class:`SendCounts`); the returned mapping holds the others, each named with ``tag``.
     """
     signals = spec.data_signals
-    v = [f"v{i}" for i in range(len(signals))]
-    lines = [f"    {', '.join(v)}, = values\n" if signals else ""]
-    within = " and ".join(f"{s.minimum!r} <= {x} <= {s.maximum!r}" for s, x in zip(signals, v, strict=True))
-    if signals:
-        lines.append(f"    if not ({within}):\n        changed = 0\n{_clamps(signals)}        S.clamped += changed\n")
-    lines.append("    S.sent += 1\n")
-    step = f"    P.counter = (P.counter + 1) & {COUNTER_MASK}\n" if spec.e2e is not None else ""
-    skip = ["def skip(values):\n", *lines, step]
-    lines.insert(0, "def sender(values):\n")
+    if len(values) != len(signals):
+        raise ValueError(f"{spec.name} has {len(signals)} data signals, got {len(values)} values")
+    counts, counter, e2e = f"S{tag}", f"P{tag}", spec.e2e
+    x = [f"x{tag}_{i}" for i in range(len(signals))]
+    lines: list[str] = []
+    constant: dict[int, Any] = {}
+    varying: list[int] = []
+    clamped_now = 0
+    for i, (s, value) in enumerate(zip(signals, values, strict=True)):
+        if not isinstance(value, str):
+            done = _run(_clamp(s, "v", "k"), v=value, k=0)
+            constant[i], clamped_now = done["v"], clamped_now + done["k"]
+        elif payload or len([v for v in values if isinstance(v, str)]) > 1:
+            varying.append(i)
+            if value != x[i]:
+                lines.append(f"{x[i]} = {value}")
+        else:  # the one value a count reads: read in place
+            varying.append(i)
+            x[i] = f"({value})" if value != x[i] else value
+    if varying and payload:
+        within = " and ".join(_within(signals[i], x[i]) for i in varying)
+        lines += [f"if not ({within}):", f"    k{tag} = 0"]
+        lines += [f"    {line}" for i in varying for line in _clamp(signals[i], x[i], f"k{tag}")]
+        lines.append(f"    {counts}.clamped += k{tag}")
+    elif len(varying) == 1:
+        lines += [f"if not {_within(signals[varying[0]], x[varying[0]])}:", f"    {counts}.clamped += 1"]
+    elif varying:
+        within = " and ".join(_within(signals[i], x[i]) for i in varying)
+        outside = " + ".join(f"(not {_within(signals[i], x[i])})" for i in varying)
+        lines += [f"if not ({within}):", f"    {counts}.clamped += {outside}"]
+    if clamped_now:
+        lines.append(f"{counts}.clamped += {clamped_now}")
+    lines.append(f"{counts}.sent += 1")
+    step = f"({counter}.counter + 1) & {COUNTER_MASK}"
+    if not payload:
+        return [*lines, f"{counter}.counter = {step}"] if e2e is not None else lines, {}
     env: dict[str, Any] = {}
     # raw values: bits compared in place, the rest rounded by one struct round trip of doubles
     raw: dict[int, str] = {}
     rounded: list[tuple[int, str, str]] = []  # (signal, x + ROUNDER, low-bits code)
     for i, s in enumerate(signals):
         if _is_bit(s):
-            raw[i] = _raw(s, v[i])
+            raw[i] = _raw(s, x[i]) if i in varying else repr(int(_run([f"r = {_raw(s, 'v')}"], v=constant[i])["r"]))
         elif s.length <= _ROUNDED_MAX_LENGTH:
             width = min(w for w in _LOW_BITS if w >= s.length)
-            rounded.append((i, f"{_scaled(s, v[i])} + {ROUNDER!r}", _LOW_BITS[width]))
-            raw[i] = f"r{i}" if width == s.length else f"(r{i} & {(1 << s.length) - 1})"
+            code, mask = _LOW_BITS[width], (1 << s.length) - 1
+            if i in varying:
+                rounded.append((i, f"{_scaled(s, x[i])} + {ROUNDER!r}", code))
+                raw[i] = f"r{tag}_{i}" if width == s.length else f"(r{tag}_{i} & {mask})"
+            else:
+                double = _run([f"r = {_scaled(s, 'v')} + {ROUNDER!r}"], v=constant[i])["r"]
+                raw[i] = repr(struct.unpack(f"<{code}", struct.pack("<d", double))[0] & mask)
+        elif i in varying:
+            raw[i] = f"r{tag}_{i}"
+            lines.append(f"r{tag}_{i} = {_raw(s, x[i])}")
         else:
-            raw[i] = f"r{i}"
-            lines.append(f"    r{i} = {_raw(s, v[i])}\n")
+            raw[i] = repr(_run([f"r = {_raw(s, 'v')}"], v=constant[i])["r"])
     if rounded:
-        env["DOUBLES"] = struct.Struct(f"<{len(rounded)}d").pack
-        env["LOW"] = struct.Struct("<" + "".join(code for _, _, code in rounded)).unpack
-        targets = "".join(f"r{i}, " for i, _, _ in rounded)
-        lines.append(f"    {targets}= LOW(DOUBLES({', '.join(x for _, x, _ in rounded)}))\n")
+        env[f"D{tag}"] = struct.Struct(f"<{len(rounded)}d").pack
+        env[f"L{tag}"] = struct.Struct("<" + "".join(code for _, _, code in rounded)).unpack
+        targets = "".join(f"r{tag}_{i}, " for i, _, _ in rounded)
+        lines.append(f"{targets}= L{tag}(D{tag}({', '.join(source for _, source, _ in rounded)}))")
+    fixed = {i for i in range(len(signals)) if i not in varying}
     fields = [(raw[i], s.start, s.length) for i, s in enumerate(signals)]
-    e2e = spec.e2e
     tables = crc_tables(spec.dlc, e2e.data_id_list) if e2e is not None else ()
+    c = f"c{tag}"
     if e2e is not None:
-        fields.append(("c", 8, 4))  # the counter in bits 8–11; byte 0 is the CRC
-        lines.append(f"    c = (P.counter + 1) & {COUNTER_MASK}\n    P.counter = c\n")
+        fields.append((c, 8, 4))  # the counter in bits 8–11; byte 0 is the CRC
+        lines += [f"{c} = {step}", f"{counter}.counter = {c}"]
     header = 2 if e2e is not None else 0  # the E2E header's bytes: the CRC, the counter's
     # a signal of 8 or 16 bits that fills its bytes (none of them the header's) is one struct field
     whole = {
@@ -187,6 +248,7 @@ def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
         if s.start % 8 == 0 and s.length in (8, 16) and s.start >= 8 * header
     }
     codes, args, crc = ["<B" if e2e is not None else "<"], [], []
+    crc_fixed = 0  # the CRC contributions of the bytes that hold constants only
     j = 1 if e2e is not None else 0  # after the CRC
     while j < spec.dlc:
         if j in whole:
@@ -195,27 +257,70 @@ def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
             codes.append("H" if word else "B")
             args.append(raw[field])
             if e2e is not None:
-                table = f"W{j}" if word else f"T{j}"
-                env[table] = crc_word_table(spec.dlc, j) if word else tables[j]
-                crc.append(f"{table}[{raw[field]}]")
+                table = crc_word_table(spec.dlc, j) if word else tables[j]
+                if field in fixed:
+                    crc_fixed ^= table[int(raw[field])]
+                else:
+                    env[f"W{tag}_{j}"] = table
+                    crc.append(f"W{tag}_{j}[{raw[field]}]")
             j += 2 if word else 1
             continue
-        byte = _byte(fields, j)
-        if byte == "0":
+        parts = _byte_parts(fields, j)
+        known = 0
+        for k, part in parts:
+            if k in fixed:
+                known |= _run([f"b = {part}"])["b"]
+        moving = [part for k, part in parts if k not in fixed]
+        if not moving and not known:
             codes.append("x")  # a pad byte is zero, and adds nothing to the CRC (T[j][0] = 0)
+        elif not moving:
+            codes.append("B")
+            args.append(repr(known))
+            crc_fixed ^= tables[j][known] if e2e is not None else 0
+        elif e2e is not None and moving == [c]:  # the counter and constants: byte and CRC term by the counter
+            codes.append("B")
+            args.append(f"{c} | {known}" if known else c)
+            env[f"Q{tag}_{j}"] = tuple(tables[j][known | n] for n in range(COUNTER_MASK + 1))
+            crc.append(f"Q{tag}_{j}[{c}]")
         else:
             codes.append("B")
-            lines.append(f"    b{j} = {byte}\n")
-            args.append(f"b{j}")
+            lines.append(f"b{tag}_{j} = {' | '.join(moving + ([repr(known)] if known else []))}")
+            args.append(f"b{tag}_{j}")
             if e2e is not None:
-                env[f"T{j}"] = tables[j]
-                crc.append(f"T{j}[b{j}]")
+                env[f"T{tag}_{j}"] = tables[j]
+                crc.append(f"T{tag}_{j}[b{tag}_{j}]")
         j += 1
     if e2e is not None:
-        args.insert(0, " ^ ".join(crc))
-    env["SEND_PACK"] = struct.Struct("".join(codes)).pack
-    lines.append(f"    return SEND_PACK({', '.join(args)})\n\n")
-    return "".join(lines + skip), env
+        args.insert(0, " ^ ".join(crc + ([repr(crc_fixed)] if crc_fixed or not crc else [])))
+    env[f"M{tag}"] = struct.Struct("".join(codes)).pack
+    pack = f"M{tag}({', '.join(args)})"
+    if varying:
+        lines.append(f"d{tag} = {pack}")
+    elif e2e is not None:  # constants only: the payload of each counter value, packed now
+        env[f"PAY{tag}"] = tuple(eval(pack, {**env, c: n}) for n in range(COUNTER_MASK + 1))
+        lines.append(f"d{tag} = PAY{tag}[{c}]")
+    else:
+        env[f"PAY{tag}"] = eval(pack, env)
+        lines.append(f"d{tag} = PAY{tag}")
+    return lines, env
+
+
+def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
+    """Source of ``sender(values)`` and ``skip(values)`` (values in DBC order) and the globals they need.
+
+    :func:`send_lines` with every value read from ``values``: ``sender`` returns the payload,
+    ``skip`` only counts and steps the counter. Their globals besides those returned: ``P``, the
+    frame's :class:`~eaxle_can.e2e.Profile2Protector`, and ``S``, its :class:`SendCounts`.
+    """
+    names = [f"x_{i}" for i in range(len(spec.data_signals))]
+    unpack = [f"{', '.join(names)}, = values"] if names else []
+    send, env = send_lines(spec, names, "", True)
+    skip, _ = send_lines(spec, names, "", False)
+
+    def body(lines: Sequence[str]) -> str:
+        return "".join(f"    {line}\n" for line in lines)
+
+    return f"def sender(values):\n{body([*unpack, *send, 'return d'])}\ndef skip(values):\n{body(unpack + skip)}", env
 
 
 @functools.cache
@@ -224,8 +329,8 @@ def _code(source: str, name: str) -> CodeType:
     return compile(source, f"<eaxle_can codec {name}>", "exec")
 
 
-def _compile(source: str, name: str, env: dict[str, Any]) -> dict[str, Any]:
-    """The functions ``source`` defines, with ``env`` as their globals."""
+def compile_functions(source: str, name: str, env: dict[str, Any]) -> dict[str, Any]:
+    """The functions ``source`` defines, with ``env`` as their globals (the code compiled once per process)."""
     namespace = dict(env)
     exec(_code(source, name), namespace)
     return namespace
@@ -285,7 +390,7 @@ class FrameCodec:
         }
         env.update(send_env)
         self._env = env
-        compiled = _compile(self.source, spec.name, env)
+        compiled = compile_functions(self.source, spec.name, env)
         self._encode: Callable[[Sequence[float]], bytes] = compiled["encode"]
         self._decode: Callable[[bytes | bytearray, bool], tuple[float, ...]] = compiled["decode"]
 
@@ -343,7 +448,7 @@ class FrameCodec:
     def _send_path(self, protector: Profile2Protector | None, counts: SendCounts) -> dict[str, Any]:
         if (protector is None) != (self.spec.e2e is None):
             raise ValueError(f"{self.name}: a protector exactly when the DBC protects the frame")
-        return _compile(self.source, self.name, {**self._env, "P": protector, "S": counts})
+        return compile_functions(self.source, self.name, {**self._env, "P": protector, "S": counts})
 
 
 def codecs(bus: BusSpec) -> dict[str, FrameCodec]:

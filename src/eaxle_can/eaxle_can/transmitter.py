@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import operator
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from typing import TypeVar
+from typing import Any, TypeVar
 
-from eaxle_can.codec import FrameCodec, SendCounts
+from eaxle_can.codec import FrameCodec, SendCounts, send_lines
 from eaxle_can.dbc import BusSpec, DbcError, FrameSpec
 from eaxle_can.e2e import Profile2Protector
+from eaxle_can.expressions import Binding
 
 T = TypeVar("T")
 
@@ -79,11 +80,36 @@ class Transmitter:
             slot.skip = slot.codec.skipper(slot.protector, slot.counts)
         return self._in_order(slot, names, slot.skip)
 
-    @staticmethod
+    def send_lines(
+        self, name: str, names: Sequence[str], values: Sequence[Binding], tag: str, payload: bool
+    ) -> tuple[list[str], dict[str, Any]]:
+        """:meth:`sender` (``payload``) or :meth:`skipper` of frame ``name`` as source lines for a generated function.
+
+        ``values`` of the data signals listed as ``names`` (checked as :meth:`sender` checks them): a
+        constant, or the source of an expression evaluated where the lines run. The lines and their
+        globals are :func:`eaxle_can.codec.send_lines`' (the payload in the local ``d<tag>``), with
+        this frame's E2E counter and counts as ``P<tag>`` and ``S<tag>``: the same state as its
+        :meth:`sender`, :meth:`payload` and :meth:`sent`.
+        """
+        slot = self._slots[name]
+        order = self._order(slot, names)
+        lines, env = send_lines(slot.spec, [values[i] for i in order], tag, payload)
+        return lines, {**env, f"P{tag}": slot.protector, f"S{tag}": slot.counts}
+
+    @classmethod
     def _in_order(
-        slot: _Slot, names: Sequence[str], fn: Callable[[Sequence[float]], T]
+        cls, slot: _Slot, names: Sequence[str], fn: Callable[[Sequence[float]], T]
     ) -> Callable[[Sequence[float]], T]:
         """``fn`` (values in DBC order) for values in the order of ``names``, checked to be the frame's data signals."""
+        order = cls._order(slot, names)
+        if order == tuple(range(len(order))):
+            return fn
+        pick = operator.itemgetter(*order)
+        return lambda values: fn(pick(values))
+
+    @staticmethod
+    def _order(slot: _Slot, names: Sequence[str]) -> tuple[int, ...]:
+        """Where each data signal of the frame, in DBC order, is in ``names`` (checked: each exactly once)."""
         if sorted(names) != sorted(slot.codec.names):
             wrong = {
                 "missing": [n for n in slot.codec.names if n not in names],
@@ -92,10 +118,7 @@ class Transmitter:
             }
             what = "; ".join(f"{k} {', '.join(v)}" for k, v in wrong.items() if v)
             raise DbcError(f"{slot.spec.name} has the data signals {', '.join(slot.codec.names)}: {what}")
-        if tuple(names) == slot.codec.names:
-            return fn
-        pick = operator.itemgetter(*(list(names).index(n) for n in slot.codec.names))
-        return lambda values: fn(pick(values))
+        return tuple(list(names).index(n) for n in slot.codec.names)
 
     def _send(self, slot: _Slot) -> Callable[[Sequence[float]], bytes]:
         """Values in DBC order → the payload, clamped, counted and protected (the codec's send path)."""
