@@ -19,7 +19,7 @@ import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any, ClassVar, TypeVar
 
 import can
 import numpy as np
@@ -29,22 +29,23 @@ from eaxle_can.dbc import BRIDGE_NODE, DbcError, load_bus
 from eaxle_can.feedback import CLUTCH_STATUS, axle_feedback
 from eaxle_can.health import HARDWARE_ID, bus_status, ecu_statuses, frame_statuses
 from eaxle_can.receiver import UNREPRESENTABLE, Receiver, Reject
+from eaxle_can.sendplan import COMMAND_ARG, MODE_ARG, Builder, Outputs, Planned, Slot, compile_slot, plan
 from eaxle_can.setpoints import (
+    CLUTCH_EXPRESSIONS,
+    CLUTCH_INPUTS,
     CLUTCH_SETPOINTS,
-    CLUTCH_SIGNALS,
-    MODE_SIGNALS,
+    MODE_EXPRESSIONS,
+    MODE_INPUTS,
+    MOTOR_EXPRESSIONS,
     MOTOR_SETPOINTS,
-    MOTOR_SIGNALS,
     SAFE,
     ModeBroadcast,
-    clutch_values,
-    mode_values,
-    motor_values,
 )
 from eaxle_can.setpoints import MODE as MODE_FRAME
 from eaxle_can.transmitter import Transmitter
 from eaxle_model.axle import PREFIX, AxleParams, default_file
 from eaxle_params.schema import schema, spec
+from eaxle_runtime.backend import MessageBackend
 from eaxle_runtime.diagnostics import Diagnostics, Status
 from eaxle_runtime.host import Host, package_file
 from eaxle_runtime.interface import AXLE_CMD, CAN_FEEDBACK, CAN_RX, CAN_TX, MODE
@@ -58,13 +59,9 @@ FRAME_FIELDS = ("id", "is_rtr", "is_extended", "is_error", "dlc", "data")
 POLL_LIMIT = 1000
 #: Most calls one send timer's schedule spans (the least common multiple of its frames' cycles).
 MAX_SCHEDULE = 1000
-#: A frame's signal values from the fresh AxleCommand (None: none fresh, the safe setpoints).
-Values = Callable[[AxleCommand | None], tuple[float, ...]]
-#: One frame a send timer sends: its CAN ID, its signal values, its payload from them (protected, counted),
-#: and the same bookkeeping without the payload (a cycle nobody takes it: no bus, nobody on CAN_TX).
-Entry = tuple[int, Values, Callable[[tuple[float, ...]], bytes], Callable[[tuple[float, ...]], None]]
+E = TypeVar("E")
 #: What each call of a send timer sends: call n the frames of ``schedule[n % len(schedule)]``.
-Schedule = tuple[tuple[Entry, ...], ...]
+Schedule = tuple[tuple[E, ...], ...]
 
 
 @schema
@@ -101,50 +98,53 @@ class BridgeNode:
         self.pub_tx = CAN_TX.advertise(host)
         self.pub_rx = CAN_RX.advertise(host)
         self._frame = host.types.stamped(Frame, FRAME_FIELDS)
+        self._data = frame_data(host.types)
         self.pub_feedback = CAN_FEEDBACK.advertise(host)
         self.diagnostics = Diagnostics(host, HARDWARE_ID)
         AXLE_CMD.subscribe(host, self.on_command)
         MODE.subscribe(host, self.on_mode)
         builders = self.builders()
-        entries: list[tuple[int, Entry]] = []  # (cycle time in ns, entry), in DBC order
+        entries: list[tuple[int, Planned]] = []  # (cycle time in ns, frame), in DBC order
         for frame in self.tx.frames():
             if frame.name not in builders:
                 raise DbcError(
                     f"{bus_params.dbc or 'eaxle.dbc'}: {BRIDGE_NODE} frame {frame.name} has no builder in the bridge "
                     f"(it builds {', '.join(builders)})"
                 )
-            names, values = builders[frame.name]
-            entry = (frame.frame_id, values, self.tx.sender(frame.name, names), self.tx.skipper(frame.name, names))
-            entries.append((round(frame.cycle_time * 1e9), entry))
+            entries.append((round(frame.cycle_time * 1e9), plan(frame, builders[frame.name])))
         for period_ns, schedule in schedules(entries):
             host.create_timer(period_ns / 1e9, self._sender(schedule))
         if self.rx is not None:
             host.create_timer(bus_params.poll_period, self.poll)
         host.create_timer(self.p.diagnostics_period, self.publish_diagnostics)
 
-    def builders(self) -> dict[str, tuple[tuple[str, ...], Values]]:
-        """Every frame the bridge sends, by DBC frame name: its signal names and their values."""
+    def builders(self) -> dict[str, Builder]:
+        """Every frame the bridge sends, by DBC frame name: what its signals carry, with and without a fresh command.
+
+        The expressions of :mod:`eaxle_can.setpoints`, their inputs bound to the fresh AxleCommand's
+        fields (``command``) or, without one, to the safe setpoints; the mode broadcast to the
+        supervisor's latest decision (``mode``) in both.
+        """
         limit = self.axle.motor.t_max
-        safe_motor = motor_values(SAFE.motor_torque_left, limit, SAFE.motors_enabled)  # both sides alike
-        safe_clutch = clutch_values(SAFE.clutch_lock_c1, SAFE.clutch_lock_c2, SAFE.clutch_normal_force_c1,
-                                    SAFE.clutch_normal_force_c2)  # fmt: skip
 
-        def left(c: AxleCommand | None) -> tuple[float, ...]:
-            return safe_motor if c is None else motor_values(c.motor_torque_left, limit, True)
+        def motor(side: str) -> Builder:
+            torque = f"motor_torque_{side}"
+            return Builder(
+                MOTOR_EXPRESSIONS,
+                {"torque": f"{COMMAND_ARG}.{torque}", "torque_limit": limit, "enabled": True},
+                {"torque": getattr(SAFE, torque), "torque_limit": limit, "enabled": SAFE.motors_enabled},
+            )
 
-        def right(c: AxleCommand | None) -> tuple[float, ...]:
-            return safe_motor if c is None else motor_values(c.motor_torque_right, limit, True)
-
-        def clutch(c: AxleCommand | None) -> tuple[float, ...]:
-            if c is None:
-                return safe_clutch
-            return clutch_values(c.clutch_lock_c1, c.clutch_lock_c2, c.clutch_normal_force_c1, c.clutch_normal_force_c2)
-
+        mode = {name: f"{MODE_ARG}.{name}" for name in MODE_INPUTS}
         return {
-            MOTOR_SETPOINTS["left"]: (MOTOR_SIGNALS, left),
-            MOTOR_SETPOINTS["right"]: (MOTOR_SIGNALS, right),
-            CLUTCH_SETPOINTS: (CLUTCH_SIGNALS, clutch),
-            MODE_FRAME: (MODE_SIGNALS, lambda _: mode_values(self.mode)),
+            MOTOR_SETPOINTS["left"]: motor("left"),
+            MOTOR_SETPOINTS["right"]: motor("right"),
+            CLUTCH_SETPOINTS: Builder(
+                CLUTCH_EXPRESSIONS,
+                {name: f"{COMMAND_ARG}.clutch_{name}" for name in CLUTCH_INPUTS},
+                {name: getattr(SAFE, f"clutch_{name}") for name in CLUTCH_INPUTS},
+            ),
+            MODE_FRAME: Builder(MODE_EXPRESSIONS, mode, mode),
         }
 
     # ---- inputs -------------------------------------------------------------------------------
@@ -170,41 +170,43 @@ class BridgeNode:
         self.safe = safe
 
     # ---- bus ----------------------------------------------------------------------------------
-    def _sender(self, schedule: Schedule) -> Callable[[], None]:
-        """The timer callback sending the frames due (id, values, payload) in order, mirrored while subscribed.
+    def _sender(self, schedule: Schedule[Planned]) -> Callable[[], None]:
+        """The timer callback sending the frames due in order, mirrored while subscribed.
 
         Its n-th call sends ``schedule[n % len(schedule)]``, with the latest AxleCommand while it is
         fresh (``command_timeout``), else the safe setpoints. Without a bus and without a subscriber
         the payloads go nowhere and are not built: each frame's values are still clamped and counted
         and its E2E counter steps on, so that the diagnostics and every frame built later are what
-        they would have been.
+        they would have been. Each call's frames are generated functions (:mod:`eaxle_can.sendplan`),
+        compiled once per distinct set of frames.
         """
-        now_ns, subscribed, publish = self.host.now_ns, self.pub_tx.get_subscription_count, self.pub_tx.publish
-        header, frame = self._header, self._frame
+        now_ns, subscribed, header = self.host.now_ns, self.pub_tx.get_subscription_count, self._header
         port_send = self.port.send if self.port.bus is not None else None  # no bus: nothing to send to
+        out = Outputs(port_send, self.pub_tx.publish, self._frame, self._data)
+        compiled: dict[tuple[str, ...], Slot] = {}
+        for frames in schedule:
+            key = tuple(f.name for f in frames)
+            if key not in compiled:
+                compiled[key] = compile_slot(self.tx, frames, out)
+        slots = tuple(compiled[tuple(f.name for f in frames)] for frames in schedule)
+        length = len(slots)
         timeout = self.p.command_timeout * 1e9
         calls = 0
 
         def send() -> None:
             nonlocal calls
             calls += 1
-            frames = schedule[calls % len(schedule)]
+            skip, bus, mirror = slots[calls % length]
             now = now_ns()
             command = self.command if now - self.command_ns <= timeout else None  # None: none yet, or stale
             if (command is None) is not self.safe:
                 self._safe_setpoints(command is None)
-            stamp = header(now) if subscribed() > 0 else None  # can_msgs/Frame only for a subscriber or the recorder
-            if stamp is None and port_send is None:
-                for _, values, _, skip in frames:
-                    skip(values(command))
-                return
-            for frame_id, values, payload, _ in frames:
-                data = payload(values(command))
-                if port_send is not None:
-                    port_send(frame_id, data)
-                if stamp is not None:  # read-only data: a message is a value
-                    padded = np.frombuffer(data if len(data) == 8 else data.ljust(8, b"\0"), UINT8)
-                    publish(frame(stamp, (frame_id, False, False, False, len(data), padded)))
+            if subscribed() > 0:  # can_msgs/Frame only for a subscriber or the recorder
+                mirror(command, self.mode, header(now))
+            elif bus is not None:
+                bus(command, self.mode)
+            else:
+                skip(command, self.mode)
 
         return send
 
@@ -235,6 +237,7 @@ class BridgeNode:
     def _heard_frame(self, now: int, heard: can.Message) -> Frame:
         """can_msgs/Frame of a frame heard on the bus (one it can hold: a CAN ID, at most 8 data bytes)."""
         data = bytes(heard.data)
+        padded = data.ljust(8, b"\0")
         remote = bool(heard.is_remote_frame)
         return self._frame(
             self._header(now),
@@ -244,7 +247,7 @@ class BridgeNode:
                 bool(heard.is_extended_id),
                 bool(heard.is_error_frame),
                 heard.dlc if remote else len(data),
-                np.frombuffer(data.ljust(8, b"\0"), UINT8),
+                padded if self._data is None else self._data(padded),
             ),
         )
 
@@ -272,7 +275,7 @@ class BridgeNode:
         self.port.close()
 
 
-def schedules(entries: Sequence[tuple[int, Entry]]) -> list[tuple[int, Schedule]]:
+def schedules(entries: Sequence[tuple[int, E]]) -> list[tuple[int, Schedule[E]]]:
     """The send timers of frames with cycle times in ns, in DBC order: (period in ns, what each call sends).
 
     One timer at the shortest cycle time sends every frame whose cycle time is a multiple of it, each
@@ -281,8 +284,8 @@ def schedules(entries: Sequence[tuple[int, Entry]]) -> list[tuple[int, Schedule]
     an instant in DBC order, at their cycle times from the start (the shared timer's before the others').
     """
     base = min((cycle for cycle, _ in entries), default=0)
-    shared: list[tuple[int, Entry]] = []
-    alone: list[tuple[int, Schedule]] = []
+    shared: list[tuple[int, E]] = []
+    alone: list[tuple[int, Schedule[E]]] = []
     length = 1
     for cycle, entry in entries:
         if cycle % base == 0 and math.lcm(length, cycle // base) <= MAX_SCHEDULE:
@@ -292,6 +295,19 @@ def schedules(entries: Sequence[tuple[int, Entry]]) -> list[tuple[int, Schedule]
             alone.append((cycle, ((entry,),)))
     schedule = tuple(tuple(e for every, e in shared if n % every == 0) for n in range(length))
     return [(base, schedule), *alone] if shared else alone
+
+
+def frame_data(types: MessageBackend) -> Callable[[bytes], Any] | None:
+    """can_msgs/Frame's ``data`` of 8 bytes in ``types``' classes: None where it is the bytes themselves.
+
+    The typed classes (the embedded graph) hold the bytes as they are: what their CDR serializer
+    packs (``uint8[8]`` from any 8-byte bytes-like, as a numpy array would be) and what the graph's
+    subscribers read, at a third of a frame's cost less than a numpy array each. rosidl's class
+    wants a ``numpy.uint8`` array (or a sequence of ints).
+    """
+    if types.of(Frame) is Frame:
+        return None
+    return lambda data: np.frombuffer(data, UINT8)
 
 
 def not_measured() -> dict[str, Any]:
