@@ -18,6 +18,10 @@ conversion per signal); a 16-bit signal that fills two bytes is packed as one ``
 its CRC contribution in one look-up by its raw value (:func:`eaxle_can.e2e.crc_word_table`), every
 other byte in one look-up by the byte (:func:`eaxle_can.e2e.crc_tables`); bytes no signal touches
 are struct pad bytes. The tests hold it byte for byte to cantools' encoder and Profile 2 CRC.
+Its source comes from :func:`send_lines`, which also writes it for values that are constants or
+expressions of a generated function's arguments (the bridge's send timer, :mod:`eaxle_can.sendplan`):
+what depends on constants only is worked out when the code is generated, and a single value to
+round is rounded by ``round``.
 
 Values are the frame's *data signals* (all but the E2E CRC and counter) in DBC start-bit order.
 """
@@ -161,7 +165,8 @@ def send_lines(spec: FrameSpec, values: Sequence[Binding], tag: str, payload: bo
     is taken as already set there). The lines clamp every value into its DBC range (NaN to the
     value nearest zero) and count it in ``S<tag>.clamped``, count the frame in ``S<tag>.sent``,
     step the E2E counter of ``P<tag>`` and, with ``payload``, leave the protected payload in the
-    local ``d<tag>``: raw values from one ``struct`` round trip of doubles, a 16-bit signal that fills
+    local ``d<tag>``: raw values from one ``struct`` round trip of doubles (of one value, ``round``: the
+    same integer, quicker alone), a 16-bit signal that fills
     two bytes one ``H`` field and one CRC look-up by its raw value, every other byte one look-up.
     Without ``payload`` they only count and step the counter (what a payload nobody takes needs).
     What depends on constants only — their clamping and count, raw values, bytes and CRC
@@ -208,7 +213,7 @@ def send_lines(spec: FrameSpec, values: Sequence[Binding], tag: str, payload: bo
     if not payload:
         return [*lines, f"{counter}.counter = {step}"] if e2e is not None else lines, {}
     env: dict[str, Any] = {}
-    # raw values: bits compared in place, the rest rounded by one struct round trip of doubles
+    # raw values: bits compared in place, the rest rounded by one struct round trip of doubles (or one ``round``)
     raw: dict[int, str] = {}
     rounded: list[tuple[int, str, str]] = []  # (signal, x + ROUNDER, low-bits code)
     for i, s in enumerate(signals):
@@ -228,7 +233,11 @@ def send_lines(spec: FrameSpec, values: Sequence[Binding], tag: str, payload: bo
             lines.append(f"r{tag}_{i} = {_raw(s, x[i])}")
         else:
             raw[i] = repr(_run([f"r = {_raw(s, 'v')}"], v=constant[i])["r"])
-    if rounded:
+    if len(rounded) == 1:  # one value: ``round`` is quicker than a struct round trip (the same integer)
+        i = rounded[0][0]
+        raw[i] = f"r{tag}_{i}"
+        lines.append(f"r{tag}_{i} = {_raw(signals[i], x[i])}")
+    elif rounded:
         env[f"D{tag}"] = struct.Struct(f"<{len(rounded)}d").pack
         env[f"L{tag}"] = struct.Struct("<" + "".join(code for _, _, code in rounded)).unpack
         targets = "".join(f"r{tag}_{i}, " for i, _, _ in rounded)
@@ -249,6 +258,7 @@ def send_lines(spec: FrameSpec, values: Sequence[Binding], tag: str, payload: bo
     }
     codes, args, crc = ["<B" if e2e is not None else "<"], [], []
     crc_fixed = 0  # the CRC contributions of the bytes that hold constants only
+    small: list[str] = []  # the byte tables of this frame's own (not the shared word tables)
     j = 1 if e2e is not None else 0  # after the CRC
     while j < spec.dlc:
         if j in whole:
@@ -282,6 +292,7 @@ def send_lines(spec: FrameSpec, values: Sequence[Binding], tag: str, payload: bo
             args.append(f"{c} | {known}" if known else c)
             env[f"Q{tag}_{j}"] = tuple(tables[j][known | n] for n in range(COUNTER_MASK + 1))
             crc.append(f"Q{tag}_{j}[{c}]")
+            small.append(f"Q{tag}_{j}")
         else:
             codes.append("B")
             lines.append(f"b{tag}_{j} = {' | '.join(moving + ([repr(known)] if known else []))}")
@@ -289,7 +300,11 @@ def send_lines(spec: FrameSpec, values: Sequence[Binding], tag: str, payload: bo
             if e2e is not None:
                 env[f"T{tag}_{j}"] = tables[j]
                 crc.append(f"T{tag}_{j}[b{tag}_{j}]")
+                small.append(f"T{tag}_{j}")
         j += 1
+    if small and crc_fixed:  # the constants' CRC contribution folded into a byte table: one xor less
+        env[small[0]] = tuple(t ^ crc_fixed for t in env[small[0]])
+        crc_fixed = 0
     if e2e is not None:
         args.insert(0, " ^ ".join(crc + ([repr(crc_fixed)] if crc_fixed or not crc else [])))
     env[f"M{tag}"] = struct.Struct("".join(codes)).pack
