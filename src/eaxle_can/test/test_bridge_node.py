@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any, ClassVar, cast
 
 import can
+import numpy as np
 import pytest
 
 from eaxle_can import bridge_node
@@ -18,11 +19,14 @@ from eaxle_can.codec import FrameCodec
 from eaxle_can.dbc import BRIDGE_NODE, BusSpec, DbcError
 from eaxle_can.ecu_node import EcuNode
 from eaxle_can.health import BUS, frame_name
+from eaxle_runtime.backend import MessageBackend, RosidlBackend
+from eaxle_runtime.cdr import compile_serializer
 from eaxle_runtime.diagnostics import ERROR, OK, STALE, WARN
 from eaxle_runtime.graph import Graph
 from eaxle_runtime.host import Host
 from eaxle_runtime.interface import AXLE_CMD, AXLE_STATE, CAN_FEEDBACK, CAN_RX, CAN_TX, DIAGNOSTICS, ECU_AXLE_CMD
-from eaxle_runtime.messages import AxleState, DiagnosticArray
+from eaxle_runtime.messages import AxleState, DiagnosticArray, Frame, Header, Time
+from eaxle_runtime.msgs import message_types
 
 CHANNELS = itertools.count()
 
@@ -293,3 +297,54 @@ def test_the_mirror_is_built_only_while_can_tx_has_a_subscriber(make_graph: Any,
     first_left = next(m for m in tx if m.id == bus.frame("MotorSetpointsLeft").frame_id)
     assert decode(bus, first_left)["TorqueCommand"] == 10.0
     assert first_left.data[1] & 0x0F == 101 % 16
+
+
+def test_the_mirror_holds_the_payload_bytes_and_serializes_as_a_uint8_array(make_graph: Any, bus: BusSpec) -> None:
+    """In the embedded graph can_msgs/Frame's data is the payload itself: the bag's bytes are a uint8 array's."""
+    g = bus_loop(make_graph)
+    tx, rx = g.collect(CAN_TX.name), g.collect(CAN_RX.name)
+    g.run(until=0.05)
+    serialize = compile_serializer(message_types().store, CAN_TX.typename)
+    assert tx and rx
+    for m in tx + rx:
+        assert isinstance(m.data, bytes) and len(m.data) == 8
+        as_array = Frame(header=m.header, id=m.id, is_rtr=m.is_rtr, is_extended=m.is_extended, is_error=m.is_error,
+                         dlc=m.dlc, data=np.frombuffer(m.data, np.uint8))  # fmt: skip
+        assert serialize(m) == serialize(as_array)
+
+
+class _RosidlFrame:
+    """can_msgs/Frame as rosidl builds it: keywords, and the data made a uint8 array of 8 (bytes are refused)."""
+
+    __msgtype__ = "can_msgs/msg/Frame"
+
+    def __init__(self, **fields: Any) -> None:
+        data = np.array(fields.pop("data"), dtype=np.uint8)  # rosidl's constructor: ValueError for bytes
+        assert data.shape == (8,)
+        self.data = data
+        self.__dict__.update(fields)
+
+
+class _RosidlLike(RosidlBackend):
+    """rosidl's construction rules (keywords; its Frame's data) without a ROS installation."""
+
+    def __init__(self) -> None:
+        MessageBackend.__init__(self)
+        self._classes = {}
+        self._time, self._header = Time, Header
+
+    def of(self, cls: type[Any]) -> type[Any]:
+        return _RosidlFrame if cls is Frame else cls
+
+
+def test_under_rosidl_the_mirror_is_a_uint8_array(channel: str, bus: BusSpec) -> None:
+    overrides = {"bridge.interface": "virtual", "bridge.channel": channel, "ecu.channel": channel}
+    with Graph(overrides=overrides, backend=_RosidlLike()) as g:
+        g.add(Commander)
+        g.add(BridgeNode)
+        g.add(EcuNode)
+        tx, rx = g.collect(CAN_TX.name), g.collect(CAN_RX.name)
+        g.run(until=0.05)
+    assert tx and rx and all(isinstance(m, _RosidlFrame) for m in tx + rx)
+    left = [m for m in tx if m.id == bus.frame("MotorSetpointsLeft").frame_id]
+    assert decode(bus, left[-1])["TorqueCommand"] == 10.0
