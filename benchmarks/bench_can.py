@@ -8,7 +8,12 @@ timers and messages included), best of several runs; ``can_bridge_mirrored_us_pe
 same with every frame mirrored, as in a recorded run. A 1 ms cycle of the codec builds two motor
 setpoint frames and the clutch setpoint frame from an axle setpoint (saturation, encoding and AUTOSAR E2E Profile 2
 included); the cantools figure is the same cycle with cantools' strict encoder and its profile 2
-CRC, for comparison. Printed as ``figure <name> <value> <unit>`` lines.
+CRC, for comparison. Per frame: ``can_tx_frame_cpu`` one motor setpoint frame from its values
+(``Transmitter.sender``, the ECUs' and tests' path), ``can_tx_timer_frame_cpu`` and
+``can_tx_timer_skip_frame_cpu`` a motor setpoint frame in the bridge's compiled send timer
+(``eaxle_can.sendplan``: a 1 ms call, both motor setpoint frames from a fresh AxleCommand, per
+frame), built and protected (sent to a bus that drops them: no can_msgs/Frame) or only counted (no
+bus, no subscriber). Printed as ``figure <name> <value> <unit>`` lines.
 """
 
 from __future__ import annotations
@@ -24,16 +29,25 @@ import cantools.autosar
 
 from eaxle_can.bridge_node import BridgeNode
 from eaxle_can.bus import message
-from eaxle_can.dbc import BRIDGE_NODE, load_bus, load_database
+from eaxle_can.dbc import BRIDGE_NODE, BusSpec, load_bus, load_database
 from eaxle_can.emulator import EMULATED_NODES
 from eaxle_can.receiver import Receiver
 from eaxle_can.replay import read_frames, replay
-from eaxle_can.setpoints import CLUTCH_SETPOINTS, MOTOR_SETPOINTS, AxleSetpoint, setpoint_signals
+from eaxle_can.sendplan import Outputs, compile_slot, plan
+from eaxle_can.setpoints import (
+    CLUTCH_SETPOINTS,
+    MOTOR_SETPOINTS,
+    MOTOR_SIGNALS,
+    AxleSetpoint,
+    ModeBroadcast,
+    motor_values,
+    setpoint_signals,
+)
 from eaxle_can.transmitter import Transmitter
 from eaxle_runtime.graph import Graph
 from eaxle_runtime.host import Host
 from eaxle_runtime.interface import AXLE_CMD, CAN_TX, MODE
-from eaxle_runtime.messages import ModeState
+from eaxle_runtime.messages import AxleCommand, ModeState
 from eaxle_runtime.recorder import Recorder
 
 CYCLES = 20_000
@@ -53,7 +67,7 @@ def cpu_us(work: Callable[[], object], n: int) -> float:
 
 
 def figure(name: str, value: float, unit: str) -> None:
-    print(f"figure {name} {value:.{1 if value < 1000 else 0}f} {unit}")
+    print(f"figure {name} {value:.{2 if value < 10 else 1 if value < 1000 else 0}f} {unit}")
 
 
 def graph_cpu_us_per_ms(with_bridge: bool, mirrored: bool = False, seconds: float = 3.0) -> float:
@@ -100,6 +114,7 @@ def main() -> None:
 
     figure("can_tx_cycle_cpu", cpu_us(cycle, CYCLES), "us")
     figure("can_tx_cycle_cpu_cantools", cpu_us(cycle_cantools, CYCLES // 10), "us")
+    send_frame(bus)
 
     # receive side: check (E2E, DLC, range) and decode one feedback frame
     ecus = Transmitter(bus, EMULATED_NODES)
@@ -140,6 +155,25 @@ def main() -> None:
     assert taken == FRAMES // 5
     figure("can_frames_per_s_virtual_bus", taken / elapsed, "frames/s")
     replay_timing()
+
+
+def send_frame(bus: BusSpec) -> None:
+    """One motor setpoint frame: by the per-frame sender, and in the bridge's compiled send timer (built, skipped)."""
+    tx = Transmitter(bus, [BRIDGE_NODE])
+    send = tx.sender(MOTOR_SETPOINTS["left"], MOTOR_SIGNALS)
+    values = motor_values(SETPOINT.motor_torque_left, 21.0, True)
+    figure("can_tx_frame_cpu", cpu_us(lambda: send(values), CYCLES * 5), "us")
+    with Graph(overrides={"bridge.interface": "none"}) as g:
+        builders = g.add(BridgeNode).builders()
+    frames = [plan(bus.frame(MOTOR_SETPOINTS[side]), builders[MOTOR_SETPOINTS[side]]) for side in ("left", "right")]
+    dropped = Outputs(lambda frame_id, data: None, print, print, None)  # a bus that drops them, never mirrored
+    slot = compile_slot(tx, frames, dropped)
+    command = AxleCommand(motor_torque_left=SETPOINT.motor_torque_left, motor_torque_right=SETPOINT.motor_torque_right)
+    mode = ModeBroadcast()
+    bus_call = slot.bus
+    assert bus_call is not None
+    figure("can_tx_timer_frame_cpu", cpu_us(lambda: bus_call(command, mode), CYCLES * 5) / 2, "us")
+    figure("can_tx_timer_skip_frame_cpu", cpu_us(lambda: slot.skip(command, mode), CYCLES * 5) / 2, "us")
 
 
 class Ramp:
