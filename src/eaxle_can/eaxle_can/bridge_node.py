@@ -29,7 +29,17 @@ from eaxle_can.dbc import BRIDGE_NODE, DbcError, load_bus
 from eaxle_can.feedback import CLUTCH_STATUS, axle_feedback
 from eaxle_can.health import HARDWARE_ID, bus_status, ecu_statuses, frame_statuses
 from eaxle_can.receiver import UNREPRESENTABLE, Receiver, Reject
-from eaxle_can.sendplan import COMMAND_ARG, MODE_ARG, Builder, Outputs, Planned, Slot, compile_slot, plan
+from eaxle_can.sendplan import (
+    COMMAND_ARG,
+    FRAME_FIELDS,
+    MODE_ARG,
+    Builder,
+    Outputs,
+    Planned,
+    Slot,
+    compile_slot,
+    plan,
+)
 from eaxle_can.setpoints import (
     CLUTCH_EXPRESSIONS,
     CLUTCH_INPUTS,
@@ -53,8 +63,6 @@ from eaxle_runtime.messages import AxleCommand, AxleState, Frame, ModeState
 
 #: can_msgs/Frame's data type (a dtype object: cheaper per frame than the scalar type).
 UINT8 = np.dtype(np.uint8)
-#: can_msgs/Frame's fields after the header, as the mirror builds them by name.
-FRAME_FIELDS = ("id", "is_rtr", "is_extended", "is_error", "dlc", "data")
 #: Most frames read from the bus in one poll (a flooding bus cannot starve the node's other timers).
 POLL_LIMIT = 1000
 #: Most calls one send timer's schedule spans (the least common multiple of its frames' cycles).
@@ -182,13 +190,15 @@ class BridgeNode:
         """
         now_ns, subscribed, header = self.host.now_ns, self.pub_tx.get_subscription_count, self._header
         port_send = self.port.send if self.port.bus is not None else None  # no bus: nothing to send to
-        out = Outputs(port_send, self.pub_tx.publish, self._frame, self._data)
+        typed = Frame if self.host.types.of(Frame) is Frame else None  # the embedded graph's: built in place
+        out = Outputs(port_send, self.pub_tx.publish, self._frame, self._data, typed)
         compiled: dict[tuple[str, ...], Slot] = {}
         for frames in schedule:
             key = tuple(f.name for f in frames)
             if key not in compiled:
                 compiled[key] = compile_slot(self.tx, frames, out)
-        slots = tuple(compiled[tuple(f.name for f in frames)] for frames in schedule)
+        # plain tuples: unpacking one is quicker than unpacking a named tuple
+        slots = tuple((s.skip, s.bus, s.mirror) for s in (compiled[tuple(f.name for f in fs)] for fs in schedule))
         length = len(slots)
         timeout = self.p.command_timeout * 1e9
         calls = 0

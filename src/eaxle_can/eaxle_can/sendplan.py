@@ -19,6 +19,7 @@ limit, the constant signals) is clamped, rounded and CRC'd once, when the timer 
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, NamedTuple
 
@@ -68,13 +69,24 @@ def plan(frame: FrameSpec, builder: Builder) -> Planned:
     return Planned(frame.frame_id, frame.name, frame.dlc, names, bound(builder.commanded), bound(builder.safe))
 
 
+#: can_msgs/Frame's fields after the header, in the order its stamped builder takes them.
+FRAME_FIELDS = ("id", "is_rtr", "is_extended", "is_error", "dlc", "data")
+
+
 class Outputs(NamedTuple):
-    """Where the payloads go: the bus (None: no bus) and the mirror (publisher, can_msgs/Frame builder, its data)."""
+    """Where the payloads go: the bus (None: no bus) and the mirror (its publisher and how a can_msgs/Frame is built).
+
+    ``frame`` is the host's stamped builder of can_msgs/Frame (:data:`FRAME_FIELDS`), ``data`` its
+    ``data`` of 8 bytes (None: the bytes themselves). ``typed``, the typed classes' Frame (a slotted
+    dataclass, the embedded graph's), is built in place instead: every field set, as that builder
+    sets them, without the call and its argument tuple.
+    """
 
     send: Callable[[int, bytes], None] | None
     publish: Callable[[Any], None]
-    frame: Callable[[Header, Sequence[Any]], Any]  # (header, (id, is_rtr, is_extended, is_error, dlc, data))
-    data: Callable[[bytes], Any] | None  # can_msgs/Frame's data of 8 bytes; None: the bytes themselves
+    frame: Callable[[Header, Sequence[Any]], Any]
+    data: Callable[[bytes], Any] | None
+    typed: type[Any] | None = None
 
 
 #: A call's generated function of the command (None: the safe setpoints) and the mode broadcast.
@@ -92,6 +104,11 @@ class Slot(NamedTuple):
 def compile_slot(tx: Transmitter, frames: Sequence[Planned], out: Outputs) -> Slot:
     """The generated functions sending ``frames`` (in order) from ``tx``'s counters and counts to ``out``."""
     env: dict[str, Any] = {"SEND": out.send, "PUBLISH": out.publish, "FRAME": out.frame, "DATA": out.data}
+    if out.typed is not None:
+        fields = sorted(f.name for f in dataclasses.fields(out.typed))
+        if fields != sorted(("header", *FRAME_FIELDS)):
+            raise ValueError(f"{out.typed.__name__} has the fields {', '.join(fields)}, not can_msgs/Frame's")
+        env.update(NEW=object.__new__, TYPED=out.typed)
 
     def lines(payload: bool, mirror: bool) -> list[str]:
         branches: dict[bool, list[str]] = {True: [], False: []}
@@ -122,9 +139,11 @@ def compile_slot(tx: Transmitter, frames: Sequence[Planned], out: Outputs) -> Sl
 def _outputs(frame: Planned, data: str, out: Outputs, mirror: bool) -> list[str]:
     """Source sending the payload in local ``data`` on the bus and, with ``mirror``, publishing its can_msgs/Frame."""
     lines = [f"SEND({frame.frame_id}, {data})"] if out.send is not None else []
-    if mirror:
-        dlc = frame.dlc
-        padded = data if dlc == 8 else f'{data}.ljust(8, b"\\0")'  # can_msgs/Frame's data is uint8[8]
-        value = padded if out.data is None else f"DATA({padded})"
-        lines.append(f"PUBLISH(FRAME(stamp, ({frame.frame_id}, False, False, False, {dlc}, {value})))")
-    return lines
+    if not mirror:
+        return lines
+    padded = data if frame.dlc == 8 else f'{data}.ljust(8, b"\\0")'  # can_msgs/Frame's data is uint8[8]
+    fields = {"id": repr(frame.frame_id), "is_rtr": "False", "is_extended": "False", "is_error": "False",
+              "dlc": repr(frame.dlc), "data": padded if out.data is None else f"DATA({padded})"}  # fmt: skip
+    if out.typed is None:
+        return [*lines, f"PUBLISH(FRAME(stamp, ({', '.join(fields[n] for n in FRAME_FIELDS)})))"]
+    return [*lines, "m = NEW(TYPED)", "m.header = stamp", *(f"m.{n} = {fields[n]}" for n in FRAME_FIELDS), "PUBLISH(m)"]

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from eaxle_can.bridge_node import BridgeNode
 from eaxle_can.dbc import BRIDGE_NODE, BusSpec, FrameSpec
 from eaxle_can.expressions import Binding
-from eaxle_can.sendplan import Outputs, compile_slot, plan
+from eaxle_can.sendplan import FRAME_FIELDS, Outputs, compile_slot, plan
 from eaxle_can.setpoints import (
     CLUTCH_SETPOINTS,
     CLUTCH_SIGNALS,
@@ -35,7 +35,7 @@ from eaxle_can.setpoints import (
 )
 from eaxle_can.transmitter import Transmitter
 from eaxle_runtime.graph import Graph
-from eaxle_runtime.messages import AxleCommand
+from eaxle_runtime.messages import AxleCommand, Frame
 
 from .strategies import send_value, send_values
 
@@ -134,8 +134,16 @@ def _commands(bus: BusSpec) -> st.SearchStrategy[AxleCommand]:
 MODES = st.builds(ModeBroadcast, *(st.integers(-2, 8) for _ in range(4)), st.booleans())
 
 
+def _mirrored(msg: Any) -> tuple[Any, ...]:
+    """A published mirror as (header, fields): a typed Frame built in place, or the builder's (header, fields)."""
+    if isinstance(msg, Frame):
+        return (msg.header, tuple(getattr(msg, n) for n in FRAME_FIELDS))
+    return tuple(msg)
+
+
+@pytest.mark.parametrize("typed", [None, Frame])  # built by the host's builder, or the typed class in place
 @pytest.mark.parametrize("limit", [None, 25.0])  # the shipped 21 N·m, and one beyond the DBC range (clamped)
-def test_the_send_timer_is_the_per_frame_path(bus: BusSpec, limit: float | None) -> None:
+def test_the_send_timer_is_the_per_frame_path(bus: BusSpec, limit: float | None, typed: type[Frame] | None) -> None:
     overrides: dict[str, Any] = {"bridge.interface": "none"}
     if limit is not None:
         overrides["bridge.axle.motor.t_max"] = limit
@@ -157,9 +165,10 @@ def test_the_send_timer_is_the_per_frame_path(bus: BusSpec, limit: float | None)
             frames,
             Outputs(
                 lambda frame_id, payload: got.append(("bus", frame_id, payload)),
-                lambda msg: got.append(("mirror", *msg)),
+                lambda msg: got.append(("mirror", *_mirrored(msg))),
                 lambda header, fields: (header, tuple(fields)),
                 None,
+                typed,
             ),
         )
         expected = _reference(reference, t_max)
@@ -189,5 +198,7 @@ def test_without_a_bus_a_call_has_no_bus_function(bus: BusSpec) -> None:
     frames = [plan(f, builders[f.name]) for f in bus.sent_by(BRIDGE_NODE)]
     slot = compile_slot(tx, frames, Outputs(None, lambda msg: None, lambda header, fields: None, None))
     assert slot.bus is None
+    with pytest.raises(ValueError, match="not can_msgs/Frame's"):
+        compile_slot(tx, frames, Outputs(None, print, print, None, AxleCommand))
     slot.skip(None, ModeBroadcast())
     assert all(tx.sent(f.name) == 1 for f in frames)
