@@ -14,7 +14,7 @@ with no call per frame:
 A frame's values are its signal expressions (:mod:`eaxle_can.setpoints`) bound to the command and
 folded (:func:`eaxle_can.expressions.bind`): what does not vary (the safe setpoints, a torque
 limit, the constant signals) is clamped, rounded and CRC'd once, when the timer is compiled
-(:func:`eaxle_can.codec.send_lines`); a frame of constants is one of 16 payloads by its counter.
+(:func:`eaxle_can.sendpath.send_lines`); a frame of constants is one of 16 payloads by its counter.
 """
 
 from __future__ import annotations

@@ -6,10 +6,11 @@ import operator
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, TypeVar
 
-from eaxle_can.codec import FrameCodec, SendCounts, send_lines
+from eaxle_can.codec import FrameCodec, SendCounts
 from eaxle_can.dbc import BusSpec, DbcError, FrameSpec
 from eaxle_can.e2e import Profile2Protector
 from eaxle_can.expressions import Binding
+from eaxle_can.sendpath import send_lines
 
 T = TypeVar("T")
 
@@ -87,7 +88,7 @@ class Transmitter:
 
         ``values`` of the data signals listed as ``names`` (checked as :meth:`sender` checks them): a
         constant, or the source of an expression evaluated where the lines run. The lines and their
-        globals are :func:`eaxle_can.codec.send_lines`' (the payload in the local ``d<tag>``), with
+        globals are :func:`eaxle_can.sendpath.send_lines`' (the payload in the local ``d<tag>``), with
         this frame's E2E counter and counts as ``P<tag>`` and ``S<tag>``: the same state as its
         :meth:`sender`, :meth:`payload` and :meth:`sent`.
         """

@@ -11,9 +11,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from eaxle_can.codec import ROUNDER, EncodeError, FrameCodec, RangeError, SendCounts, codecs
+from eaxle_can.codec import EncodeError, FrameCodec, RangeError, SendCounts, codecs
 from eaxle_can.dbc import COUNTER_SIGNAL, CRC_SIGNAL, BusSpec, DbcError, SignalSpec
 from eaxle_can.e2e import Profile2Protector
+from eaxle_can.layout import ROUNDER
 from eaxle_can.transmitter import Transmitter
 
 from .strategies import frame_values, send_values

@@ -1,6 +1,6 @@
 """The generated send code: byte for byte and count for count the per-frame send path it replaces.
 
-``codec.send_lines`` with some values constant (folded when generated) against the frame's
+``sendpath.send_lines`` with some values constant (folded when generated) against the frame's
 ``sender``/``skipper`` on the same values, over every frame of the bus; the bridge's compiled send
 timer (``sendplan``) against the per-frame path of its builders' values (``setpoints.*_values`` into
 ``Transmitter.sender``/``skipper``), over commands of every kind, the safe setpoints and every way a
