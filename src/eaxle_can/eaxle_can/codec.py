@@ -11,13 +11,11 @@ tests prove it byte-exact against cantools over every signal's range, and agains
 cantools generates.
 
 The send path (:meth:`FrameCodec.sender`) clamps, encodes, E2E-protects and counts in one generated
-function, built for what a node sends every cycle: the counter comes from an
-:class:`~eaxle_can.e2e.Profile2Protector`; the values are rounded to raw integers by one ``struct``
-round trip of doubles (:data:`ROUNDER`: the same integers as ``round``, without a float → int
-conversion per signal); a 16-bit signal that fills two bytes is packed as one ``H`` field and adds
-its CRC contribution in one look-up by its raw value (:func:`eaxle_can.e2e.crc_word_table`), every
-other byte in one look-up by the byte (:func:`eaxle_can.e2e.crc_tables`); bytes no signal touches
-are struct pad bytes. The tests hold it byte for byte to cantools' encoder and Profile 2 CRC.
+function, built for what a node sends every cycle from :func:`eaxle_can.sendpath.send_lines` (the
+counter from an :class:`~eaxle_can.e2e.Profile2Protector`, raw values from one ``struct`` round trip
+of doubles, one CRC look-up per field); the tests hold it byte for byte to cantools' encoder and
+Profile 2 CRC. The same lines, written for values that are constants or expressions of a generated
+function's arguments, are the bridge's send timer (:mod:`eaxle_can.sendplan`).
 
 Values are the frame's *data signals* (all but the E2E CRC and counter) in DBC start-bit order.
 """
@@ -32,18 +30,12 @@ from types import CodeType
 from typing import Any
 
 from eaxle_can.dbc import BusSpec, DbcError, FrameSpec, SignalSpec
-from eaxle_can.e2e import COUNTER_MASK, Profile2Protector, crc_tables, crc_word_table
+from eaxle_can.e2e import Profile2Protector
+from eaxle_can.layout import byte, pieces, raw
+from eaxle_can.sendpath import send_path
 
 #: cantools' range tolerance, in units of the signal's scale.
 RANGE_TOLERANCE = 1e-6
-#: 1.5·2^52. For a double |x| < 2^51, ``x + ROUNDER`` is exactly ROUNDER plus the integer nearest x,
-#: ties to even (IEEE round-to-nearest on the spacing 1 of doubles in [2^52, 2^53); ROUNDER is even),
-#: which is Python's ``round(x)``; the sum's low mantissa bits hold that integer in two's complement.
-ROUNDER = 6755399441055744.0
-#: struct codes reading the low 8, 16 or 32 bits of a little-endian double.
-_LOW_BITS = {8: "B7x", 16: "H6x", 32: "I4x"}
-#: Signals up to this length take their raw value from :data:`ROUNDER` (the rest: ``round``).
-_ROUNDED_MAX_LENGTH = 32
 
 
 class EncodeError(ValueError):
@@ -83,149 +75,14 @@ def _raw_bounds(s: SignalSpec, frame: str) -> tuple[int, int]:
     return lo, hi
 
 
-def _is_bit(s: SignalSpec) -> bool:
-    """A 1-bit [0, 1] signal of scale 1: its raw value is ``v > 0.5``, which is ``round(v)`` in its range."""
-    return (s.length, s.signed, s.scale, s.offset, s.minimum, s.maximum) == (1, False, 1.0, 0.0, 0.0, 1.0)
-
-
-def _scaled(s: SignalSpec, v: str) -> str:
-    """Python source of ``(v − offset)/scale``; offset 0 and scale 1 left out (``v - 0.0``, ``v / 1.0`` are ``v``)."""
-    x = v if s.offset == 0.0 else f"({v} - {s.offset!r})"
-    return x if s.scale == 1.0 else f"{x} / {s.scale!r}"
-
-
-def _raw(s: SignalSpec, v: str) -> str:
-    """Python source of the raw value (0 ≤ raw < 2^length, two's complement) of physical value ``v``.
-
-    cantools' rounding.
-    """
-    if _is_bit(s):
-        return f"({v} > 0.5)"
-    return f"(round({_scaled(s, v)}) & {(1 << s.length) - 1})"
-
-
-def _pieces(start: int, length: int, byte: int) -> tuple[int, int, int] | None:
-    """Where bits ``start…start+length−1`` meet byte ``byte``: (shift in the field, shift in the byte, bits)."""
-    lo, hi = max(start, 8 * byte), min(start + length, 8 * byte + 8)
-    return None if lo >= hi else (lo - start, lo - 8 * byte, hi - lo)
-
-
-def _byte(fields: Sequence[tuple[str, int, int]], byte: int) -> str:
-    """Python source of byte ``byte`` from raw fields (expression, start bit, length)."""
-    parts = []
-    for raw, start, length in fields:
-        piece = _pieces(start, length, byte)
-        if piece is None:
-            continue
-        shift, pos, bits = piece
-        x = raw if shift == 0 else f"({raw} >> {shift})"
-        if shift + bits < length:  # the field goes on above this byte: keep only this byte's bits
-            x = f"({x} & {(1 << bits) - 1})"
-        parts.append(x if pos == 0 else f"{x} << {pos}")
-    return " | ".join(parts) or "0"
-
-
-def _clamps(signals: Sequence[SignalSpec]) -> str:
-    """Python source clamping each ``v<i>`` into its range (NaN: the value nearest zero), counted in ``changed``."""
-    return "".join(
-        f"        if not {s.minimum!r} <= v{i} <= {s.maximum!r}:\n"
-        f"            changed += 1\n"
-        f"            v{i} = {min(max(0.0, s.minimum), s.maximum)!r} if v{i} != v{i} else "
-        f"({s.minimum!r} if v{i} < {s.minimum!r} else {s.maximum!r})\n"
-        for i, s in enumerate(signals)
-    )
-
-
-def _send_path(spec: FrameSpec) -> tuple[str, dict[str, Any]]:
-    """Source of ``sender(values)`` and ``skip(values)`` and the globals they need.
-
-    ``sender`` clamps and counts, rounds, packs and E2E-protects; ``skip`` does the bookkeeping of
-    a payload nobody takes: the same clamp and payload counts and counter step, no payload. Their
-    globals besides those returned: ``P``, the frame's :class:`~eaxle_can.e2e.Profile2Protector`,
-    and ``S``, its :class:`SendCounts`.
-    """
-    signals = spec.data_signals
-    v = [f"v{i}" for i in range(len(signals))]
-    lines = [f"    {', '.join(v)}, = values\n" if signals else ""]
-    within = " and ".join(f"{s.minimum!r} <= {x} <= {s.maximum!r}" for s, x in zip(signals, v, strict=True))
-    if signals:
-        lines.append(f"    if not ({within}):\n        changed = 0\n{_clamps(signals)}        S.clamped += changed\n")
-    lines.append("    S.sent += 1\n")
-    step = f"    P.counter = (P.counter + 1) & {COUNTER_MASK}\n" if spec.e2e is not None else ""
-    skip = ["def skip(values):\n", *lines, step]
-    lines.insert(0, "def sender(values):\n")
-    env: dict[str, Any] = {}
-    # raw values: bits compared in place, the rest rounded by one struct round trip of doubles
-    raw: dict[int, str] = {}
-    rounded: list[tuple[int, str, str]] = []  # (signal, x + ROUNDER, low-bits code)
-    for i, s in enumerate(signals):
-        if _is_bit(s):
-            raw[i] = _raw(s, v[i])
-        elif s.length <= _ROUNDED_MAX_LENGTH:
-            width = min(w for w in _LOW_BITS if w >= s.length)
-            rounded.append((i, f"{_scaled(s, v[i])} + {ROUNDER!r}", _LOW_BITS[width]))
-            raw[i] = f"r{i}" if width == s.length else f"(r{i} & {(1 << s.length) - 1})"
-        else:
-            raw[i] = f"r{i}"
-            lines.append(f"    r{i} = {_raw(s, v[i])}\n")
-    if rounded:
-        env["DOUBLES"] = struct.Struct(f"<{len(rounded)}d").pack
-        env["LOW"] = struct.Struct("<" + "".join(code for _, _, code in rounded)).unpack
-        targets = "".join(f"r{i}, " for i, _, _ in rounded)
-        lines.append(f"    {targets}= LOW(DOUBLES({', '.join(x for _, x, _ in rounded)}))\n")
-    fields = [(raw[i], s.start, s.length) for i, s in enumerate(signals)]
-    e2e = spec.e2e
-    tables = crc_tables(spec.dlc, e2e.data_id_list) if e2e is not None else ()
-    if e2e is not None:
-        fields.append(("c", 8, 4))  # the counter in bits 8–11; byte 0 is the CRC
-        lines.append(f"    c = (P.counter + 1) & {COUNTER_MASK}\n    P.counter = c\n")
-    header = 2 if e2e is not None else 0  # the E2E header's bytes: the CRC, the counter's
-    # a signal of 8 or 16 bits that fills its bytes (none of them the header's) is one struct field
-    whole = {
-        s.start // 8: i
-        for i, s in enumerate(signals)
-        if s.start % 8 == 0 and s.length in (8, 16) and s.start >= 8 * header
-    }
-    codes, args, crc = ["<B" if e2e is not None else "<"], [], []
-    j = 1 if e2e is not None else 0  # after the CRC
-    while j < spec.dlc:
-        if j in whole:
-            field = whole[j]
-            word = signals[field].length == 16
-            codes.append("H" if word else "B")
-            args.append(raw[field])
-            if e2e is not None:
-                table = f"W{j}" if word else f"T{j}"
-                env[table] = crc_word_table(spec.dlc, j) if word else tables[j]
-                crc.append(f"{table}[{raw[field]}]")
-            j += 2 if word else 1
-            continue
-        byte = _byte(fields, j)
-        if byte == "0":
-            codes.append("x")  # a pad byte is zero, and adds nothing to the CRC (T[j][0] = 0)
-        else:
-            codes.append("B")
-            lines.append(f"    b{j} = {byte}\n")
-            args.append(f"b{j}")
-            if e2e is not None:
-                env[f"T{j}"] = tables[j]
-                crc.append(f"T{j}[b{j}]")
-        j += 1
-    if e2e is not None:
-        args.insert(0, " ^ ".join(crc))
-    env["SEND_PACK"] = struct.Struct("".join(codes)).pack
-    lines.append(f"    return SEND_PACK({', '.join(args)})\n\n")
-    return "".join(lines + skip), env
-
-
 @functools.cache
 def _code(source: str, name: str) -> CodeType:
     """``source`` compiled once per process (every receiver and transmitter of a DBC shares it)."""
     return compile(source, f"<eaxle_can codec {name}>", "exec")
 
 
-def _compile(source: str, name: str, env: dict[str, Any]) -> dict[str, Any]:
-    """The functions ``source`` defines, with ``env`` as their globals."""
+def compile_functions(source: str, name: str, env: dict[str, Any]) -> dict[str, Any]:
+    """The functions ``source`` defines, with ``env`` as their globals (the code compiled once per process)."""
     namespace = dict(env)
     exec(_code(source, name), namespace)
     return namespace
@@ -248,16 +105,16 @@ class FrameCodec:
         raw_bounds = [_raw_bounds(s, spec.name) for s in signals]
         v = [f"v{i}" for i in range(len(signals))]
         unpack = f"    {', '.join(v)}, = values\n" if signals else ""
-        raws = "".join(f"    r{i} = {_raw(s, x)}\n" for i, (s, x) in enumerate(zip(signals, v, strict=True)))
+        raws = "".join(f"    r{i} = {raw(s, x)}\n" for i, (s, x) in enumerate(zip(signals, v, strict=True)))
         fields = [(f"r{i}", s.start, s.length) for i, s in enumerate(signals)]
-        data = [_byte(fields, j) for j in range(self.dlc)]
+        data = [byte(fields, j) for j in range(self.dlc)]
         in_range = " and ".join(f"{lo!r} <= {x} <= {hi!r}" for (lo, hi), x in zip(self.bounds, v, strict=True))
-        send_source, send_env = _send_path(spec)
+        send_source, send_env = send_path(spec)
         decoded = []
         for i, (s, (lo, hi)) in enumerate(zip(signals, raw_bounds, strict=True)):
             parts = []
             for j in range(self.dlc):
-                piece = _pieces(s.start, s.length, j)
+                piece = pieces(s.start, s.length, j)
                 if piece is not None:
                     shift, pos, bits = piece
                     x = f"b{j}" if pos == 0 else f"(b{j} >> {pos})"
@@ -285,7 +142,7 @@ class FrameCodec:
         }
         env.update(send_env)
         self._env = env
-        compiled = _compile(self.source, spec.name, env)
+        compiled = compile_functions(self.source, spec.name, env)
         self._encode: Callable[[Sequence[float]], bytes] = compiled["encode"]
         self._decode: Callable[[bytes | bytearray, bool], tuple[float, ...]] = compiled["decode"]
 
@@ -343,7 +200,7 @@ class FrameCodec:
     def _send_path(self, protector: Profile2Protector | None, counts: SendCounts) -> dict[str, Any]:
         if (protector is None) != (self.spec.e2e is None):
             raise ValueError(f"{self.name}: a protector exactly when the DBC protects the frame")
-        return _compile(self.source, self.name, {**self._env, "P": protector, "S": counts})
+        return compile_functions(self.source, self.name, {**self._env, "P": protector, "S": counts})
 
 
 def codecs(bus: BusSpec) -> dict[str, FrameCodec]:
