@@ -182,17 +182,21 @@ def test_a_whole_bag_keeps_its_file_and_gets_its_metadata_back(tmp_path: Path) -
     assert yaml.safe_load((bag / "metadata.yaml").read_text()) == original
 
 
-def test_a_footerless_bag_of_another_writer(tmp_path: Path) -> None:
-    """rosbags' writer (schemas and channels inside its chunks, no topic_type_hash): hashes from the schemas."""
-    g = Graph()
-    bag = tmp_path / "other"
+def other_writer_bag(bag: Path, times: list[int]) -> Path:
+    """A bag by rosbags' writer: one /a channel of Clock messages logged (and stamped) at ``times``."""
+    store = Graph().types.store
     writer = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
     writer.open()
-    conn = writer.add_connection("/a", Clock.__msgtype__, typestore=g.types.store)
-    for k in range(1, 2001):
-        msg = Clock(clock=EMBEDDED.time(k * 1_000_000))
-        writer.write(conn, k * 1_000_000, g.types.store.serialize_cdr(msg, Clock.__msgtype__))
+    conn = writer.add_connection("/a", Clock.__msgtype__, typestore=store)
+    for t in times:
+        writer.write(conn, t, store.serialize_cdr(Clock(clock=EMBEDDED.time(t)), Clock.__msgtype__))
     writer.close()
+    return bag
+
+
+def test_a_footerless_bag_of_another_writer(tmp_path: Path) -> None:
+    """rosbags' writer (schemas and channels inside its chunks, no topic_type_hash): hashes from the schemas."""
+    bag = other_writer_bag(tmp_path / "other", [k * 1_000_000 for k in range(1, 2001)])
     original = bagmeta.read(bag)
     (mcap_file,) = bag.glob("*.mcap")
     with mcap_file.open("rb") as f:
@@ -215,15 +219,8 @@ def test_a_footerless_bag_of_another_writer(tmp_path: Path) -> None:
 
 def test_log_times_out_of_order_are_recovered_in_order_within_their_chunk_bounds(tmp_path: Path) -> None:
     """Another writer's channel whose log times go back and forth: each recovered chunk is ordered and bounds them."""
-    g = Graph()
-    bag = tmp_path / "shuffled"
-    writer = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
-    writer.open()
-    conn = writer.add_connection("/a", Clock.__msgtype__, typestore=g.types.store)
     times = [(k * 7919) % 3001 * 1_000_000 + 1_000_000 for k in range(3001)]  # a permutation of 1 … 3001 ms
-    for t in times:
-        writer.write(conn, t, g.types.store.serialize_cdr(Clock(clock=EMBEDDED.time(t)), Clock.__msgtype__))
-    writer.close()
+    bag = other_writer_bag(tmp_path / "shuffled", times)
     (mcap_file,) = bag.glob("*.mcap")
     with mcap_file.open("rb") as f:
         summary = make_reader(f).get_summary()

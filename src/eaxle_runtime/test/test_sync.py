@@ -181,4 +181,5 @@ def test_held_topics_count_as_read_and_a_latched_message_is_held_at_once() -> No
         publisher = g.hosts["late"].create_publisher(Frame, A.name)
         assert publisher.get_subscription_count() == 1
         g.publish(A.name, frame(MS, 8))
-        assert node.latest.messages[1].id == 8 and node.latest.age(3 * MS) == pytest.approx(0.002)
+        messages = node.latest.messages
+        assert messages[1].id == 8 and node.latest.age(3 * MS) == pytest.approx(0.002)
