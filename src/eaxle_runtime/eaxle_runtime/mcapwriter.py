@@ -11,9 +11,11 @@ parts: its head, each channel's records, its message indexes) when it is complet
 operating system holds it even if the process is killed the next instant (SIGKILL, the OOM
 killer): a killed writer loses only the messages it had not yet handed over in a chunk.
 :mod:`eaxle_runtime.bagrecover` rebuilds the summary of such a file. With ``sync`` a background
-thread asks the disk to store what was written (``fdatasync``) as soon as its previous request
-finished, so a power cut loses at most what was written during the last two of those requests (a
-few milliseconds here). Chunks carry the CRC-32 of their records, so a reader can tell a torn
+thread asks the disk to store what was written (``fdatasync``) at most every :data:`SYNC_PERIOD`
+of wall time (as soon as its previous request finished, if that was longer ago), so a power cut
+loses at most what was written in the last ≈ 0.1 s and the request that was running. A request
+per chunk would take the writing thread's share of the machine: at 20× real time that is some 400
+a second, and the file system's work for them slows the graph's thread by a third. Chunks carry the CRC-32 of their records, so a reader can tell a torn
 chunk from a whole one.
 """
 
@@ -71,13 +73,17 @@ def message_record(
     return message_prefix(channel, len(data), sequence) + _TIMES.pack(log_time, t_pub) + data
 
 
+#: s of wall time: the least time between two ``fdatasync`` requests of a writer.
+SYNC_PERIOD = 0.1
+
+
 class _Syncer:
-    """A thread that calls ``fdatasync`` whenever data were written since its last call."""
+    """A thread that calls ``fdatasync`` when data were written since its last call, at most every SYNC_PERIOD."""
 
     def __init__(self, fd: int) -> None:
         self.fd = fd
         self.wanted = threading.Event()
-        self.stop = False
+        self.closing = threading.Event()
         self.thread = threading.Thread(target=self._loop, name="mcap-fdatasync", daemon=True)
         self.thread.start()
 
@@ -85,15 +91,17 @@ class _Syncer:
         while True:
             self.wanted.wait()
             self.wanted.clear()
-            if self.stop:
+            if self.closing.is_set():
                 return
             try:
                 os.fdatasync(self.fd)
             except OSError:
                 return  # a file system without sync: nothing more to do
+            if self.closing.wait(SYNC_PERIOD):
+                return
 
     def close(self) -> None:
-        self.stop = True
+        self.closing.set()
         self.wanted.set()
         self.thread.join()
 

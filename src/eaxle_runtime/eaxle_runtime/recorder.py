@@ -17,7 +17,7 @@ Crash-safe: the run information (:meth:`Recorder.set_custom_data`) is an MCAP me
 written the moment it is set, and a chunk is written at least every :attr:`Recorder.FLUSH_NS` of
 simulated time, so a run killed outright (SIGKILL, the OOM killer) leaves a file that says what
 it is and holds everything but its last 50 ms; ``eaxle bag recover`` finishes such a file. A
-background thread has the disk store each chunk (``fdatasync``) right after it is written.
+background thread has the disk store what was written (``fdatasync``) at most every 0.1 s of wall time.
 
 Complete: at :meth:`Recorder.close` the per-topic counts published by the graph, written to the
 file and listed in ``metadata.yaml`` must agree, or :class:`RecorderError` names the topics that
