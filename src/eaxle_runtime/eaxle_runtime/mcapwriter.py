@@ -13,9 +13,9 @@ killer): a killed writer loses only the messages it had not yet handed over in a
 :mod:`eaxle_runtime.bagrecover` rebuilds the summary of such a file. With ``sync`` a background
 thread asks the disk to store what was written (``fdatasync``) at most every :data:`SYNC_PERIOD`
 of wall time (as soon as its previous request finished, if that was longer ago), so a power cut
-loses at most what was written in the last ≈ 0.1 s and the request that was running. A request
-per chunk would take the writing thread's share of the machine: at 20× real time that is some 400
-a second, and the file system's work for them slows the graph's thread by a third. Chunks carry the CRC-32 of their records, so a reader can tell a torn
+loses at most what was written in the last ≈ 0.1 s and the request that was running (one request
+per chunk is some 400 a second at 20× real time, and the file system's work for them slowed the
+graph's thread by a third). Chunks carry the CRC-32 of their records, so a reader can tell a torn
 chunk from a whole one.
 """
 
