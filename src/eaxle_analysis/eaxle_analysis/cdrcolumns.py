@@ -15,7 +15,6 @@ arrays of anything but bytes, and big-endian payloads, go through rosbags instea
 
 from __future__ import annotations
 
-import dataclasses
 import operator
 from collections.abc import Sequence
 from typing import Any
@@ -24,6 +23,8 @@ import numpy as np
 from numpy.typing import NDArray
 from rosbags.interfaces import Nodetype
 from rosbags.typesys.store import Typestore
+
+from eaxle_runtime.cdr import Leaf, Unsupported, leaves
 
 _ENCAPSULATION = 4
 _CDR_LE = 0x01  # second byte of the encapsulation header: CDR, little endian
@@ -34,46 +35,22 @@ _DTYPE = {
     "int32": ("<i4", 4), "uint32": ("<u4", 4), "int64": ("<i8", 8), "uint64": ("<u8", 8),
     "float32": ("<f4", 4), "float64": ("<f8", 8),
 }  # fmt: skip
-_BYTES = ("uint8", "byte", "char")
 
 
 class UnknownField(KeyError):
     """A requested field is not part of the message type."""
 
 
-@dataclasses.dataclass(frozen=True)
-class _Leaf:
-    path: str
-    kind: str  # a key of _DTYPE, "string" or "bytes"
-    count: int  # bytes of a "bytes" leaf (uint8[N]); 1 otherwise
+def _fixed_leaves(store: Typestore, typename: str) -> tuple[Leaf, ...]:
+    """``typename``'s wire layout (:func:`eaxle_runtime.cdr.leaves`) if every leaf is a primitive, string or bytes."""
+    out = tuple(leaves(store, typename))
+    for leaf in out:
+        if leaf.kind not in ("prim", "string", "bytes"):
+            raise Unsupported(leaf.path)
+    return out
 
 
-class _Unsupported(Exception):
-    """The type has a field the column plan does not cover."""
-
-
-def _leaves(store: Typestore, typename: str, prefix: str, out: list[_Leaf]) -> None:
-    """Flatten ``typename`` into its leaves in wire order (dotted paths)."""
-    for name, (kind, spec_) in store.fielddefs[typename][1]:
-        spec: Any = spec_
-        path = f"{prefix}{name}"
-        if kind == Nodetype.BASE:
-            base = spec[0]
-            if base == "string" and not spec[1]:
-                out.append(_Leaf(path, "string", 1))
-            elif base in _DTYPE:
-                out.append(_Leaf(path, base, 1))
-            else:
-                raise _Unsupported(path)
-        elif kind == Nodetype.NAME:
-            _leaves(store, spec, f"{path}.", out)
-        elif kind == Nodetype.ARRAY and spec[0][0] == Nodetype.BASE and spec[0][1][0] in _BYTES:
-            out.append(_Leaf(path, "bytes", int(spec[1])))
-        else:
-            raise _Unsupported(path)
-
-
-def _run_size(run: Sequence[_Leaf], start: int) -> int:
+def _run_size(run: Sequence[Leaf], start: int) -> int:
     """Bytes a run of fixed leaves takes, with its padding, from an offset ≡ ``start`` (mod 8)."""
     pos = start
     for leaf in run:
@@ -81,11 +58,11 @@ def _run_size(run: Sequence[_Leaf], start: int) -> int:
     return pos - start
 
 
-def _advance(leaf: _Leaf, pos: int) -> tuple[int, int]:
+def _advance(leaf: Leaf, pos: int) -> tuple[int, int]:
     """(offset of ``leaf``, position after it) for a fixed-size leaf starting the search at ``pos``."""
     if leaf.kind == "bytes":
         return pos, pos + leaf.count
-    size = _DTYPE[leaf.kind][1]
+    size = _DTYPE[leaf.base][1]
     start = pos + (-pos) % size
     return start, start + size
 
@@ -115,11 +92,9 @@ class ColumnDecoder:
         self.store = store
         self.typename = typename
         self.fields = tuple(fields)
-        leaves: list[_Leaf] = []
         try:
-            _leaves(store, typename, "", leaves)
-            self._leaves: tuple[_Leaf, ...] | None = tuple(leaves)
-        except _Unsupported:
+            self._leaves: tuple[Leaf, ...] | None = _fixed_leaves(store, typename)
+        except Unsupported:
             self._leaves = None
         known = field_paths(store, typename)
         for f in self.fields:
@@ -139,7 +114,7 @@ class ColumnDecoder:
         """
         assert self._leaves is not None
         plan: list[tuple[int, ...] | None] = []
-        run: list[_Leaf] = []
+        run: list[Leaf] = []
         last = max((i for i, leaf in enumerate(self._leaves) if leaf.kind == "string"), default=-1)
         for leaf in self._leaves[: last + 1]:
             if leaf.kind != "string":
@@ -185,7 +160,7 @@ class ColumnDecoder:
                 fmt: Any = f"S{max(n - 1, 1)}"
             else:
                 start, pos = _advance(leaf, pos)
-                fmt = ("u1", (leaf.count,)) if leaf.kind == "bytes" else _DTYPE[leaf.kind][0]
+                fmt = ("u1", (leaf.count,)) if leaf.kind == "bytes" else _DTYPE[leaf.base][0]
             if leaf.path in wanted:
                 names.append(leaf.path)
                 formats.append(fmt)

@@ -71,13 +71,13 @@ class Head:
     fields: str = ""
 
 
-class _Unsupported(Exception):
+class Unsupported(Exception):
     """The type has a field this module does not serialize (bounded or wide strings)."""
 
 
 @dataclasses.dataclass(frozen=True)
-class _Leaf:
-    """One field on the wire: a dotted attribute path and how it is written."""
+class Leaf:
+    """One field on the wire: a dotted attribute path and how it is written (also the bag reader's layout)."""
 
     path: str
     kind: str  # prim, string, bytes (fixed uint8/byte/char array), array (fixed primitive array), other
@@ -86,30 +86,39 @@ class _Leaf:
     node: Any = None  # the rosbags field node of ``other`` leaves
 
 
-def _leaves(store: Typestore, typename: str, prefix: str, out: list[_Leaf]) -> None:
-    """Flatten ``typename`` into leaves in wire order (nested messages are inlined)."""
+def leaves(store: Typestore, typename: str) -> list[Leaf]:
+    """``typename`` flattened into its leaves in wire order (nested messages inlined).
+
+    :class:`Unsupported` for bounded or wide strings and primitives CDR here does not write.
+    """
+    out: list[Leaf] = []
+    _flatten(store, typename, "", out)
+    return out
+
+
+def _flatten(store: Typestore, typename: str, prefix: str, out: list[Leaf]) -> None:
     for name, (kind, spec_) in store.fielddefs[typename][1]:
         spec: Any = spec_
         path = f"{prefix}{name}"
         if kind == Nodetype.BASE:
             base = spec[0]
             if base == "string" and not spec[1]:
-                out.append(_Leaf(path, "string"))
+                out.append(Leaf(path, "string"))
             elif base in _FORMAT:
-                out.append(_Leaf(path, "prim", base))
+                out.append(Leaf(path, "prim", base))
             else:
-                raise _Unsupported(path)
+                raise Unsupported(path)
         elif kind == Nodetype.NAME:
-            _leaves(store, spec, f"{path}.", out)
+            _flatten(store, spec, f"{path}.", out)
         elif kind == Nodetype.ARRAY and spec[0][0] == Nodetype.BASE and spec[0][1][0] in _BYTES:
-            out.append(_Leaf(path, "bytes", count=spec[1]))
+            out.append(Leaf(path, "bytes", count=spec[1]))
         elif kind == Nodetype.ARRAY and spec[0][0] == Nodetype.BASE and spec[0][1][0] in _FORMAT:
-            out.append(_Leaf(path, "array", spec[0][1][0], spec[1]))
+            out.append(Leaf(path, "array", spec[0][1][0], spec[1]))
         else:
-            out.append(_Leaf(path, "other", node=(kind, spec)))
+            out.append(Leaf(path, "other", node=(kind, spec)))
 
 
-def _run_format(leaves: list[_Leaf], start: int) -> str:
+def _run_format(leaves: list[Leaf], start: int) -> str:
     """The struct format (no byte order) of fixed leaves packed from a CDR offset ≡ ``start`` (mod 8)."""
     fmt: list[str] = []
     pos = start
@@ -160,7 +169,7 @@ class _Access:
 _EMPTY = '1, b""'
 
 
-def _argument(leaf: _Leaf, expr: str, i: int) -> str:
+def _argument(leaf: Leaf, expr: str, i: int) -> str:
     """The pack argument(s) of one leaf read by ``expr`` (strings are encoded beforehand into ``s<i>``)."""
     if leaf.kind == "string":
         return f"len(s{i}) + 1, s{i}"
@@ -179,7 +188,7 @@ def _field_count(fmt: str) -> int:
     return len(struct.unpack("<" + fmt, bytes(size)))
 
 
-def _flat(typename: str, leaves: list[_Leaf], head: Head | None) -> Serializer:
+def _flat(typename: str, leaves: list[Leaf], head: Head | None) -> Serializer:
     """The generated serializer of a type without sequences: one Struct per tuple of string lengths.
 
     Every leaf is read by its own attribute load in the generated code (nested messages fetched
@@ -193,7 +202,7 @@ def _flat(typename: str, leaves: list[_Leaf], head: Head | None) -> Serializer:
     def layout(lengths: tuple[int, ...]) -> tuple[Callable[..., bytes], bytes]:
         parts: list[str] = []
         pos = 0
-        run: list[_Leaf] = []
+        run: list[Leaf] = []
         given = dict(zip(strings, lengths, strict=True))
         for i, leaf in enumerate(leaves):
             if leaf.kind != "string":
@@ -271,7 +280,7 @@ def _string_emitter(path: str) -> Emitter:
     return emit
 
 
-def _run_emitter(run: list[_Leaf]) -> Emitter:
+def _run_emitter(run: list[Leaf]) -> Emitter:
     """Primitives, byte arrays and fixed primitive arrays in a row: one Struct per start offset mod 8."""
     packs = tuple(struct.Struct("<" + _run_format(run, a)).pack for a in range(8))
     getter = operator.attrgetter(*(leaf.path for leaf in run))
@@ -310,10 +319,10 @@ def _element_writer(store: Typestore, node: tuple[Any, Any], memo: _Memo) -> Cal
         return write_message
     if kind == Nodetype.BASE and spec[0] == "string" and not spec[1]:
         return lambda item, out: _put_string(out, item)
-    raise _Unsupported(str(node))
+    raise Unsupported(str(node))
 
 
-def _other_emitter(store: Typestore, leaf: _Leaf, memo: _Memo) -> Emitter:
+def _other_emitter(store: Typestore, leaf: Leaf, memo: _Memo) -> Emitter:
     """A sequence, or an array of strings or messages."""
     kind, spec = leaf.node
     getter = operator.attrgetter(leaf.path)
@@ -354,11 +363,9 @@ def _emitters(store: Typestore, typename: str, memo: _Memo) -> list[Emitter]:
     """The emitters writing ``typename``'s fields in order (``memo``: those of types already compiled)."""
     if typename in memo:
         return memo[typename]
-    leaves: list[_Leaf] = []
-    _leaves(store, typename, "", leaves)
     out: list[Emitter] = []
-    run: list[_Leaf] = []
-    for leaf in [*leaves, None]:
+    run: list[Leaf] = []
+    for leaf in [*leaves(store, typename), None]:
         if leaf is not None and leaf.kind in ("prim", "bytes", "array"):
             run.append(leaf)
             continue
@@ -397,13 +404,12 @@ def compile_serializer(store: Typestore, typename: str, head: Head | None = None
     With ``head``, the bytes start with the head (see :class:`Head`). Types this module does not
     cover (bounded or wide strings) fall back to rosbags' ``serialize_cdr``.
     """
-    leaves: list[_Leaf] = []
     try:
-        _leaves(store, typename, "", leaves)
-        if leaves and all(leaf.kind != "other" for leaf in leaves):
-            return _flat(typename, leaves, head)
+        fields = leaves(store, typename)
+        if fields and all(leaf.kind != "other" for leaf in fields):
+            return _flat(typename, fields, head)
         return _general(store, typename, head)
-    except _Unsupported:
+    except Unsupported:
         pass
     head_pack = struct.Struct("<" + (head.fields if head else "")).pack
 
