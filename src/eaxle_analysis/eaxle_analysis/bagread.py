@@ -34,6 +34,7 @@ from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
 from eaxle_analysis.cdrcolumns import ColumnDecoder, field_paths
+from eaxle_runtime.bagrecover import TopicSummary
 
 NS = 1_000_000_000
 #: the MCAP metadata records with the run information: the recorder's (one per key), rosbag2's (at close)
@@ -49,15 +50,6 @@ _PROGRESS_EVERY = 16384
 
 class BagError(Exception):
     """A bag cannot be read at all; the message names the file and what is wrong."""
-
-
-@dataclasses.dataclass(frozen=True)
-class TopicInfo:
-    """One topic of a bag: type and how many messages the bag's index lists."""
-
-    name: str
-    typename: str
-    count: int
 
 
 @dataclasses.dataclass(frozen=True)
@@ -90,7 +82,7 @@ class Bag:
 
     path: Path
     custom_data: Mapping[str, str]
-    topics: Mapping[str, TopicInfo]
+    topics: Mapping[str, TopicSummary]
     tables: Mapping[str, Table]
     constants: Mapping[str, Mapping[str, Any]]  # per message type, its constants (MODE_1 = 1, …)
     missing_fields: Mapping[str, tuple[str, ...]]  # per topic, requested fields its type lacks
@@ -190,11 +182,11 @@ def _typestore(definitions: Iterable[tuple[str, str]]) -> Typestore:
 
 def _read_indexed(
     bag_path: Path, wanted: Iterable[str], progress: Progress | None
-) -> tuple[dict[str, _Raw], dict[str, TopicInfo], Typestore]:
+) -> tuple[dict[str, _Raw], dict[str, TopicSummary], Typestore]:
     """Every message of the wanted topics through rosbags' indexed reader."""
     raws: dict[str, _Raw] = {}
     with Reader(bag_path) as reader:
-        topics = {c.topic: TopicInfo(c.topic, c.msgtype, c.msgcount) for c in reader.connections}
+        topics = {c.topic: TopicSummary(c.topic, c.msgtype, c.msgcount) for c in reader.connections}
         store = _typestore((c.msgtype, c.msgdef.data) for c in reader.connections)
         conns = [c for c in reader.connections if c.topic in set(wanted)]
         total = sum(c.msgcount for c in conns)
@@ -218,7 +210,7 @@ def _stream_records(files: Sequence[Path]) -> Iterator[Any]:
 
 def _read_stream(
     files: Sequence[Path], wanted: Iterable[str], progress: Progress | None
-) -> tuple[dict[str, _Raw], dict[str, TopicInfo], Typestore, str | None, dict[str, str]]:
+) -> tuple[dict[str, _Raw], dict[str, TopicSummary], Typestore, str | None, dict[str, str]]:
     """Stream the MCAP records from the start, as far as they are whole (a truncated or corrupt file)."""
     wanted_set = set(wanted)
     schemas: dict[int, Schema] = {}
@@ -256,11 +248,11 @@ def _read_stream(
         )
     if not channels:
         raise BagError(f"{files[0]}: no readable MCAP channel records ({problem or 'empty file'})")
-    topics: dict[str, TopicInfo] = {}
+    topics: dict[str, TopicSummary] = {}
     for cid, ch in channels.items():
         typename = schemas[ch.schema_id].name if ch.schema_id in schemas else ""
         prev = topics.get(ch.topic)
-        topics[ch.topic] = TopicInfo(ch.topic, typename, counts.get(cid, 0) + (prev.count if prev else 0))
+        topics[ch.topic] = TopicSummary(ch.topic, typename, counts.get(cid, 0) + (prev.count if prev else 0))
     store = _typestore((s.name, s.data.decode("utf-8", errors="replace")) for s in schemas.values())
     return raws, topics, store, problem, {**closing, **recorded}
 

@@ -40,7 +40,7 @@ class RecoverError(Exception):
 
 @dataclasses.dataclass(frozen=True)
 class TopicSummary:
-    """One channel of a bag: its topic, type and messages."""
+    """One channel of a bag: its topic, type and how many messages its index (or its records) hold."""
 
     name: str
     typename: str
