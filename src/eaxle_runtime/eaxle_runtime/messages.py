@@ -68,7 +68,7 @@ class Frame:
     is_extended: bool = False
     is_error: bool = False
     dlc: int = 0
-    data: NDArray[np.uint8] = field(default_factory=lambda: np.zeros(8, dtype=np.uint8))
+    data: NDArray[np.uint8] | bytes = field(default_factory=lambda: np.zeros(8, dtype=np.uint8))
     __msgtype__: ClassVar[str] = "can_msgs/msg/Frame"
 
 

@@ -6,10 +6,11 @@
 from what the files generate (a test runs the same comparison, so the module never drifts).
 
 Each type becomes a slotted, keyword-only dataclass with ROS defaults (zeros, empty strings, a
-zero stamp, empty sequences, zero-filled numeric arrays as numpy arrays), its constants as class
-variables and ``__msgtype__`` naming its ROS type, as rosbags' typed stores do; a service becomes
-a class with ``Request`` and ``Response`` and ``__srvtype__``, as rosidl's do. The field comments
-of the ``.msg`` files become the fields' comments.
+zero stamp, empty sequences, zero-filled numeric arrays as numpy arrays; an array of bytes may hold
+``bytes`` instead, which every serializer here takes and the CAN bridge's mirror gives), its
+constants as class variables and ``__msgtype__`` naming its ROS type, as rosbags' typed stores do; a
+service becomes a class with ``Request`` and ``Response`` and ``__srvtype__``, as rosidl's do. The
+field comments of the ``.msg`` files become the fields' comments.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ OUTPUT = Path(__file__).with_name("messages.py")
 
 _INT = {"byte", "char", "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64"}
 _DTYPE = {"bool": "bool_", "byte": "uint8", "char": "uint8"}
+_BYTES = {"byte", "char", "uint8"}  # arrays of these may hold bytes
 
 
 def class_name(typename: str) -> str:
@@ -66,7 +68,8 @@ def _hint(node: tuple[int, Any]) -> tuple[str, str]:
     size = length if kind == Nodetype.ARRAY else 0
     if inner[0] == Nodetype.BASE and inner[1][0] not in ("string", "wstring"):
         dtype = _DTYPE.get(inner[1][0], inner[1][0])
-        return f"NDArray[np.{dtype}]", f"field(default_factory=lambda: np.zeros({size}, dtype=np.{dtype}))"
+        hint = f"NDArray[np.{dtype}] | bytes" if inner[1][0] in _BYTES else f"NDArray[np.{dtype}]"
+        return hint, f"field(default_factory=lambda: np.zeros({size}, dtype=np.{dtype}))"
     hint, default = _hint(inner)
     if size == 0:
         return f"list[{hint}]", "field(default_factory=list)"

@@ -181,6 +181,7 @@ def test_typed_classes_take_keywords_with_ros_defaults() -> None:
     assert (m.mode, m.reason, m.fault, m.forced, m.time_in_mode) == (2, "tv", 0, False, 0.0)
     assert (m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id) == (0, 0, "")
     frame = Frame(id=0x183)
+    assert isinstance(frame.data, np.ndarray)  # the default: zeros, as rosbags' and rosidl's
     assert frame.data.tolist() == [0] * 8 and frame.data.dtype == np.uint8
     assert Frame().data is not frame.data  # every message its own array
     with pytest.raises(TypeError, match="moed"):
