@@ -7,6 +7,8 @@ Semantics, exactly:
 * A message published in a callback is delivered after that callback returns, FIFO, to every
   subscriber in subscription order, before any later timer fires; messages published by those
   subscribers join the end of the same queue. Nothing is ever re-entered.
+* A message goes to the subscribers its topic has when it is published: one who subscribes later
+  gets the later messages (and a latched topic's last one), as a volatile ROS 2 subscription does.
 * Services are answered synchronously: the server's callback runs inside ``call_async`` and the
   response callback right after it.
 * Same inputs give bit-identical outputs: no threads, no wall clock in the data path.
@@ -410,7 +412,7 @@ class Graph:
         self._publisher(top)(msg)
 
     def _publisher(self, top: Topic) -> Callable[[Any], None]:
-        """``publish(msg)`` on ``top``: count, sink, log, hold, latch, queue; deliver unless a callback runs."""
+        """``publish(msg)`` on ``top``: count, sink, log, hold, latch, queue if subscribed; deliver unless busy."""
         append = self._queue.append
         callbacks, holders = top.callbacks, top.holders
 
@@ -430,9 +432,10 @@ class Graph:
                 newest.received = now
             if top.latched is not None:
                 top.latched.append(msg)
-            append((callbacks, msg, top))
-            if not self._busy:
-                self._drain()
+            if callbacks:  # nobody subscribed now: nothing to deliver (a later subscriber gets later messages)
+                append((callbacks, msg, top))
+                if not self._busy:
+                    self._drain()
 
         return publish
 

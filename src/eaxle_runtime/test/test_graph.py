@@ -9,7 +9,7 @@ import pytest
 
 from eaxle_params.schema import ParameterError
 from eaxle_runtime.graph import CallbackError, Graph, GraphError
-from eaxle_runtime.messages import Clock, Header, SetMode
+from eaxle_runtime.messages import Clock, Header, SetMode, Time
 
 from .nodes import BadClose, Echo, Failing, Server, Stopper, Ticker
 
@@ -40,6 +40,20 @@ def test_fifo_delivery_before_time_advances() -> None:
         g.run(until=0.004)
     # each tick: both /a messages, then the echoes, all at the tick's time
     assert seen == [(k, t, t) for t in (2_000_000, 4_000_000) for k in ("a", "a", "b", "b")]
+
+
+def test_a_message_reaches_the_subscribers_of_when_it_was_published() -> None:
+    with Graph() as g:
+        got: list[int] = []
+
+        def publish_then_subscribe(_: Clock) -> None:  # both before /v's message is delivered
+            g.publish("/v", Clock(clock=Time(sec=1)))
+            g.subscribe(Clock, "/v", lambda m: got.append(stamp(m)), "<late>")
+
+        g.subscribe(Clock, "/t", publish_then_subscribe, "<test>")
+        g.publish("/t", Clock())
+        g.publish("/v", Clock(clock=Time(sec=2)))
+    assert got == [2_000_000_000]
 
 
 def run_once() -> list[tuple[str, int]]:
